@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package the whole project needs (build, tests, demo).
+# Safe to run twice: apt-get only installs what is missing, and the package
+# index is refreshed only when a package is actually missing.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev
+  nlohmann-json3-dev          # HLSP problem/solution files and stack configs (JSON)
+  libgtest-dev libgmock-dev libbenchmark-dev
+  liburdfdom-dev liburdfdom-headers-dev
+  libfcl-dev libccd-dev libassimp-dev libtinyxml2-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  iproute2 procps python3
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install_deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install_deps: done"

@@ -1,0 +1,30 @@
+// Every parameter of the solvers in one place, with its default.
+#pragma once
+
+namespace hqp {
+
+struct SolverOptions {
+  /// Rank decisions: a pivot (diagonal of L) below rank_threshold * (1 + ||row||)
+  /// counts as zero, i.e. the row is treated as linearly dependent on the rows
+  /// of higher priority (it then adds a conflict, not a degree of freedom).
+  double rank_threshold = 1e-9;
+  /// A row counts as satisfied when its violation is below this (absolute, plus
+  /// relative to |bound|), and as blocking when a step would exceed it.
+  double feasibility_tolerance = 1e-9;
+  /// Multipliers with the wrong sign by less than this are accepted.
+  double multiplier_tolerance = 1e-9;
+  /// Cap on active-set iterations for a whole solve (0: 10 * (rows + n) + 100).
+  int max_iterations = 0;
+  /// Tikhonov damping mu (0 = off, the default). When > 0 every level solves
+  /// min ||w_k||^2 + mu^2 ||u_k - u_{k-1}||^2 in its free space: smoother near
+  /// singularities, at the price of not reaching exact least violation.
+  double damping = 0.0;
+  /// Level-to-level warm start (paper Sec. X): level k starts from level k-1's
+  /// optimum and active set. Off only to measure the "from scratch" cascade.
+  bool level_warm_start = true;
+  /// Time warm start (Sec. XI): a solve starts from the previous solve's
+  /// active set and optimum when the problem layout is compatible.
+  bool time_warm_start = true;
+};
+
+}  // namespace hqp

@@ -1,0 +1,98 @@
+#include "hqp/problem.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace hqp {
+
+void Level::addRow(const Eigen::Ref<const Eigen::RowVectorXd>& a, double lower, double upper,
+                   std::optional<std::int64_t> id) {
+  const Eigen::Index m = A.rows();
+  A.conservativeResize(m + 1, a.size());
+  A.row(m) = a;
+  lb.conservativeResize(m + 1);
+  ub.conservativeResize(m + 1);
+  lb[m] = lower;
+  ub[m] = upper;
+  if (id.has_value() || !row_ids.empty()) {
+    // Once one row has an id, every row gets one (missing ones get -1 - index).
+    while (static_cast<Eigen::Index>(row_ids.size()) < m) row_ids.push_back(-1 - static_cast<std::int64_t>(row_ids.size()));
+    row_ids.push_back(id.value_or(-1 - static_cast<std::int64_t>(m)));
+  }
+}
+
+void Level::removeRow(int i) {
+  const Eigen::Index m = A.rows();
+  const Eigen::Index tail = m - i - 1;
+  if (tail > 0) {
+    A.middleRows(i, tail) = A.bottomRows(tail).eval();
+    lb.segment(i, tail) = lb.tail(tail).eval();
+    ub.segment(i, tail) = ub.tail(tail).eval();
+  }
+  A.conservativeResize(m - 1, A.cols());
+  lb.conservativeResize(m - 1);
+  ub.conservativeResize(m - 1);
+  if (!row_ids.empty()) row_ids.erase(row_ids.begin() + i);
+}
+
+int Problem::totalRows() const {
+  int total = 0;
+  for (const Level& level : levels) total += level.rows();
+  return total;
+}
+
+namespace {
+std::string where(const Problem& p, int k) {
+  std::ostringstream os;
+  os << "level " << k;
+  if (!p.levels[k].name.empty()) os << " (\"" << p.levels[k].name << "\")";
+  return os.str();
+}
+}  // namespace
+
+std::optional<ValidationError> validate(const Problem& p) {
+  auto fail = [&](int level, int row, const char* field, const std::string& what) {
+    std::ostringstream os;
+    if (level >= 0) os << where(p, level);
+    if (row >= 0) os << ", row " << row;
+    if (level >= 0 || row >= 0) os << ", ";
+    os << "field \"" << field << "\": " << what;
+    return ValidationError{level, row, field, os.str()};
+  };
+  if (p.n < 1) return fail(-1, -1, "n", "must be at least 1, got " + std::to_string(p.n));
+  if (p.levels.empty()) return fail(-1, -1, "levels", "a problem needs at least one level");
+  for (int k = 0; k < static_cast<int>(p.levels.size()); ++k) {
+    const Level& L = p.levels[k];
+    const Eigen::Index m = L.A.rows();
+    if (m > 0 && L.A.cols() != p.n)
+      return fail(k, 0, "A", "rows have " + std::to_string(L.A.cols()) + " entries, expected n = " + std::to_string(p.n));
+    if (L.lb.size() != m)
+      return fail(k, -1, "lb", "has " + std::to_string(L.lb.size()) + " entries for " + std::to_string(m) + " rows");
+    if (L.ub.size() != m)
+      return fail(k, -1, "ub", "has " + std::to_string(L.ub.size()) + " entries for " + std::to_string(m) + " rows");
+    if (!L.row_ids.empty() && static_cast<Eigen::Index>(L.row_ids.size()) != m)
+      return fail(k, -1, "row_ids", "has " + std::to_string(L.row_ids.size()) + " entries for " + std::to_string(m) + " rows");
+    for (Eigen::Index i = 0; i < m; ++i) {
+      for (Eigen::Index j = 0; j < p.n; ++j) {
+        if (!std::isfinite(L.A(i, j))) {
+          std::ostringstream os;
+          os << "entry " << j << " is " << L.A(i, j) << " (must be finite)";
+          return fail(k, static_cast<int>(i), "A", os.str());
+        }
+      }
+      const double lo = L.lb[i], hi = L.ub[i];
+      if (std::isnan(lo)) return fail(k, static_cast<int>(i), "lb", "is NaN");
+      if (std::isnan(hi)) return fail(k, static_cast<int>(i), "ub", "is NaN");
+      if (lo == kInf) return fail(k, static_cast<int>(i), "lb", "is +infinity");
+      if (hi == -kInf) return fail(k, static_cast<int>(i), "ub", "is -infinity");
+      if (lo > hi) {
+        std::ostringstream os;
+        os << "lb = " << lo << " is greater than ub = " << hi;
+        return fail(k, static_cast<int>(i), "lb", os.str());
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace hqp

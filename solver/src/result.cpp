@@ -1,0 +1,30 @@
+#include "hqp/result.hpp"
+
+#include "hqp/problem.hpp"
+
+namespace hqp {
+
+const char* toString(Status s) {
+  switch (s) {
+    case Status::Optimal: return "optimal";
+    case Status::MaxIterations: return "max_iterations";
+    case Status::InvalidInput: return "invalid_input";
+    case Status::Unsupported: return "unsupported";
+    case Status::NumericalError: return "numerical_error";
+  }
+  return "unknown";
+}
+
+void computeSlacks(const Problem& problem, const Eigen::VectorXd& u, std::vector<Eigen::VectorXd>& w) {
+  w.resize(problem.levels.size());
+  for (std::size_t k = 0; k < problem.levels.size(); ++k) {
+    const Level& L = problem.levels[k];
+    w[k].resize(L.rows());
+    for (int i = 0; i < L.rows(); ++i) {
+      const double v = L.A.row(i).dot(u);
+      w[k][i] = v < L.lb[i] ? v - L.lb[i] : (v > L.ub[i] ? v - L.ub[i] : 0.0);
+    }
+  }
+}
+
+}  // namespace hqp
