@@ -14,7 +14,7 @@ option(HQP_NATIVE "Compile with -march=native (whole build)" ON)
 if(HQP_NATIVE)
   add_compile_options(-march=native)
 endif()
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wno-maybe-uninitialized)  # GCC 12 false positives inside Eigen AVX-512 code
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

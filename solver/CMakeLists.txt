@@ -4,7 +4,7 @@
 #   src/baselines/  SVD recursion, COD recursion, cascade from scratch
 #   src/io/         HLSP JSON files (shared/spec/hlsp-format.md)
 file(GLOB HQP_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/baselines/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/hcod/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/baselines/*.cpp)
 add_library(hqp_solver ${HQP_SOLVER_SOURCES})
 target_include_directories(hqp_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hqp_solver PUBLIC Eigen3::Eigen)

@@ -1,15 +1,133 @@
-// TEMPORARY stub so that the library links while the HCOD is written.
 #include "hqp/hcod_solver.hpp"
 
+#include <chrono>
+#include <cmath>
+
+#include "hcod/active_search.hpp"
+#include "hcod/workspace.hpp"
+
 namespace hqp {
-class HcodWorkspace { public: Result result; };
+
+class HcodWorkspace : public detail::Workspace {};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Copies bounds, recognises simple-bound rows (one non-zero) and row norms.
+/// Returns true when every row is an equality.
+bool prepareRows(detail::Workspace& ws, const Problem& p) {
+  bool equality_only = true;
+  for (int k = 0; k < ws.levels; ++k) {
+    const Level& L = p.levels[k];
+    for (int i = 0; i < L.rows(); ++i) {
+      detail::RowInfo& r = ws.rows[ws.level_offset[k] + i];
+      r.level = k;
+      r.row = i;
+      r.lb = L.lb[i];
+      r.ub = L.ub[i];
+      r.equality = (r.lb == r.ub);
+      equality_only = equality_only && r.equality;
+      r.block = -1;
+      r.side = 0;
+      int nnz = 0, var = -1;
+      for (int j = 0; j < p.n; ++j)
+        if (L.A(i, j) != 0.0) {
+          ++nnz;
+          var = j;
+        }
+      r.bound_var = nnz == 1 ? var : -1;
+      r.bound_coef = nnz == 1 ? L.A(i, var) : 0.0;
+      r.norm = nnz == 1 ? std::abs(r.bound_coef) : L.A.row(i).norm();
+    }
+  }
+  return equality_only;
+}
+
+void fillActiveSets(const detail::Workspace& ws, Result& res) {
+  for (int k = 0; k < ws.levels; ++k) {
+    res.active[k].clear();
+    for (int g = ws.level_offset[k]; g < ws.level_offset[k + 1]; ++g) {
+      const detail::RowInfo& r = ws.rows[g];
+      if (r.block < 0) continue;
+      res.active[k].push_back(ActiveRow{r.row, r.equality ? BoundSide::Equality
+                                                          : (r.side < 0 ? BoundSide::Lower : BoundSide::Upper)});
+    }
+  }
+}
+
+void rememberActiveSets(detail::Workspace& ws) {
+  for (std::size_t b = 0; b < ws.blocks.size(); ++b) {
+    ws.memory[b].clear();
+    for (int g : ws.blocks[b].rows) {
+      const detail::RowInfo& r = ws.rows[g];
+      if (r.equality) continue;
+      const Level& L = ws.problem->levels[r.level];
+      ws.memory[b].push_back({r.level, L.row_ids.empty() ? r.row : L.row_ids[r.row], r.side});
+    }
+  }
+  ws.memory_valid = true;
+}
+
+}  // namespace
+
 HcodSolver::HcodSolver(const SolverOptions& options) : options_(options), ws_(std::make_unique<HcodWorkspace>()) {}
 HcodSolver::~HcodSolver() = default;
-void HcodSolver::resize(const Problem&) {}
-void HcodSolver::reset() {}
-const Result& HcodSolver::solve(const Problem&) {
-  ws_->result.status = Status::Unsupported;
-  ws_->result.message = "HCOD solver not implemented yet";
-  return ws_->result;
+
+void HcodSolver::resize(const Problem& problem) { ws_->resize(problem); }
+
+void HcodSolver::reset() {
+  ws_->memory_valid = false;
+  for (auto& m : ws_->memory) m.clear();
 }
+
+const Result& HcodSolver::solve(const Problem& problem) {
+  const auto t_start = Clock::now();
+  Result& res = ws_->result;
+  res.message.clear();
+  if (auto error = validate(problem)) {
+    res.status = Status::InvalidInput;
+    res.message = error->message;
+    res.iterations = 0;
+    res.timings = {};
+    reset();
+    return res;
+  }
+  ws_->resize(problem);
+  ws_->problem = &problem;
+  ws_->t_decomposition = 0;
+  ws_->t_warm = 0;
+  const bool equality_only = prepareRows(*ws_, problem);
+
+  Status status;
+  {
+    const bool use_memory = !equality_only && options_.time_warm_start && ws_->memory_valid;
+    detail::ActiveSearch search(*ws_, options_, use_memory);
+    status = search.run();
+    if (options_.compute_multipliers && status == Status::Optimal)
+      for (int k = 0; k < ws_->levels; ++k) search.levelMultipliers(k, res.lambda[k]);
+  }
+  if (!ws_->u.allFinite()) {
+    status = Status::NumericalError;
+    res.message = "a non-finite number appeared during the solve";
+  } else if (status == Status::MaxIterations) {
+    res.message = "iteration cap reached; u is feasible for the levels solved so far";
+  }
+  res.status = status;
+  res.u = ws_->u;
+  res.iterations = ws_->iterations;
+  if (!equality_only) {
+    if (status == Status::Optimal && options_.time_warm_start) rememberActiveSets(*ws_);
+    else if (status != Status::Optimal) reset();
+  }
+  computeSlacks(problem, res.u, res.w);
+  fillActiveSets(*ws_, res);
+  const double total_us = std::chrono::duration<double, std::micro>(Clock::now() - t_start).count();
+  res.timings.total_us = total_us;
+  res.timings.decomposition_us = ws_->t_decomposition;
+  res.timings.warm_start_us = ws_->t_warm;
+  res.timings.active_search_us = total_us - ws_->t_decomposition - ws_->t_warm;
+  return res;
+}
+
 }  // namespace hqp

@@ -19,6 +19,8 @@ struct SolverOptions {
   /// min ||w_k||^2 + mu^2 ||u_k - u_{k-1}||^2 in its free space: smoother near
   /// singularities, at the price of not reaching exact least violation.
   double damping = 0.0;
+  /// Fill Result::lambda (multipliers of every level at the final point).
+  bool compute_multipliers = true;
   /// Level-to-level warm start (paper Sec. X): level k starts from level k-1's
   /// optimum and active set. Off only to measure the "from scratch" cascade.
   bool level_warm_start = true;

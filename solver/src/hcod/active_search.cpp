@@ -1,0 +1,393 @@
+#include "active_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "decomposition.hpp"
+
+namespace hqp::detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double usSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+int ownBlock(int k) { return 2 * k + 1; }
+int preBlock(int k) { return 2 * k; }
+
+}  // namespace
+
+ActiveSearch::ActiveSearch(Workspace& ws, const SolverOptions& options, bool use_memory)
+    : ws_(ws), opt_(options), use_memory_(use_memory) {
+  const int total = ws.level_offset[ws.levels];
+  max_iterations_ = options.max_iterations > 0 ? options.max_iterations : 10 * (total + ws.n) + 100;
+  for (const RowInfo& r : ws.rows) has_inequalities_ = has_inequalities_ || !r.equality;
+}
+
+double ActiveSearch::violation(int g, double au) const {
+  const RowInfo& r = ws_.rows[g];
+  return au < r.lb ? r.lb - au : (au > r.ub ? au - r.ub : 0.0);
+}
+
+std::int64_t ActiveSearch::rowId(int g) const {
+  const RowInfo& r = ws_.rows[g];
+  const Level& L = ws_.problem->levels[r.level];
+  return L.row_ids.empty() ? r.row : L.row_ids[r.row];
+}
+
+int ActiveSearch::findRow(int level, std::int64_t id) const {
+  const Level& L = ws_.problem->levels[level];
+  if (L.row_ids.empty()) return (id >= 0 && id < L.rows()) ? ws_.level_offset[level] + static_cast<int>(id) : -1;
+  for (int i = 0; i < L.rows(); ++i)
+    if (L.row_ids[i] == id) return ws_.level_offset[level] + i;
+  return -1;
+}
+
+Status ActiveSearch::run() {
+  ws_.u.setZero();
+  ws_.Y.setIdentity();
+  for (Block& B : ws_.blocks) {
+    B.rows.clear();
+    B.r = 0;
+    B.c0 = 0;
+  }
+  for (RowInfo& r : ws_.rows) r.block = -1;
+  ws_.iterations = 0;
+  ws_.degenerate_steps = 0;
+  for (int k = 0; k < ws_.levels; ++k) {
+    const Status s = solveLevel(k);
+    if (s != Status::Optimal) return s;
+  }
+  if (has_inequalities_) return solveLevel(ws_.levels);
+  return Status::Optimal;
+}
+
+void ActiveSearch::initialOwnRows(int k) {
+  // Eq. (45): equalities, and every row violated at the current point, start
+  // active; with the time warm start, so do the rows active last time.
+  Block& own = ws_.blocks[ownBlock(k)];
+  const double tol = opt_.feasibility_tolerance;
+  for (int g = ws_.level_offset[k]; g < ws_.level_offset[k + 1]; ++g) {
+    RowInfo& r = ws_.rows[g];
+    if (r.equality) {
+      r.side = 0;
+    } else {
+      const double au = ws_.rowDot(g, ws_.u);
+      if (au < r.lb - tol * (1 + std::abs(r.lb))) r.side = -1;
+      else if (au > r.ub + tol * (1 + std::abs(r.ub))) r.side = 1;
+      else continue;
+    }
+    r.block = ownBlock(k);
+    own.rows.push_back(g);
+  }
+  if (!use_memory_) return;
+  for (const RememberedRow& m : ws_.memory[ownBlock(k)]) {
+    const int g = findRow(k, m.id);
+    if (g < 0 || ws_.rows[g].block >= 0 || ws_.rows[g].equality) continue;
+    RowInfo& r = ws_.rows[g];
+    if ((m.side < 0 && r.lb == -kInf) || (m.side > 0 && r.ub == kInf)) continue;
+    r.side = m.side;
+    r.block = ownBlock(k);
+    own.rows.push_back(g);
+  }
+}
+
+bool ActiveSearch::tryHardGuess(int k, int pre, int own) {
+  // Time warm start (Sec. XI): the rows of higher levels that level k held at
+  // the previous control step are guessed active. The LSE with them is solved
+  // from the previous level's optimum; if that point keeps every inactive row
+  // feasible it is taken as the start, else the guess is dropped (the search
+  // then finds the rows again by blocking steps).
+  Block& P = ws_.blocks[pre];
+  for (const RememberedRow& m : ws_.memory[pre]) {
+    if (m.level >= std::min(k, ws_.levels)) continue;
+    const int g = findRow(m.level, m.id);
+    if (g < 0 || ws_.rows[g].block >= 0 || ws_.rows[g].equality) continue;
+    if (P.m() >= static_cast<int>(P.rows.capacity())) break;
+    RowInfo& r = ws_.rows[g];
+    if ((m.side < 0 && r.lb == -kInf) || (m.side > 0 && r.ub == kInf)) continue;
+    r.side = m.side;
+    r.block = pre;
+    P.rows.push_back(g);
+  }
+  if (P.m() == 0) return false;
+  const auto t0 = Clock::now();
+  rebuildBlocks(ws_, pre, own, opt_.rank_threshold);
+  computeTarget(pre, own);
+  ws_.d = ws_.ustar - ws_.u;
+  int blocking = -1;
+  signed char side = 0;
+  const double tau = ratioTest(std::min(k, ws_.levels - 1), blocking, side);
+  bool accepted = tau >= 1.0;
+  // Dependent guesses (not adding rank) are not held by the LSE: drop them.
+  if (accepted && P.r < P.m()) accepted = false;
+  if (accepted) {
+    ws_.u = ws_.ustar;
+  } else {
+    for (int g : P.rows) ws_.rows[g].block = -1;
+    P.rows.clear();
+    rebuildBlocks(ws_, pre, own, opt_.rank_threshold);
+  }
+  ws_.t_warm += usSince(t0);
+  return accepted;
+}
+
+Status ActiveSearch::solveLevel(int k) {
+  const bool final_stage = (k == ws_.levels);
+  const int pre = preBlock(k);
+  const int own = final_stage ? -1 : ownBlock(k);
+  const int last = final_stage ? pre : own;
+  const int kmax = final_stage ? ws_.levels - 1 : k;
+
+  if (!opt_.level_warm_start && k > 0) {
+    // "From scratch": forget the rows that earlier stages activated in higher
+    // levels; this stage finds its own active set again.
+    for (int kk = 0; kk < k; ++kk) {
+      for (int g : ws_.blocks[preBlock(kk)].rows) ws_.rows[g].block = -1;
+      ws_.blocks[preBlock(kk)].rows.clear();
+    }
+    const auto t0 = Clock::now();
+    rebuildBlocks(ws_, 0, 2 * k - 1, opt_.rank_threshold);
+    ws_.t_decomposition += usSince(t0);
+  }
+  if (!final_stage) initialOwnRows(k);
+
+  {
+    const auto t0 = Clock::now();
+    rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
+    ws_.t_decomposition += usSince(t0);
+  }
+  if (use_memory_) tryHardGuess(k, pre, last);
+
+  const double dir_eps = 1e-13;
+  for (;;) {
+    if (ws_.iterations >= max_iterations_) return Status::MaxIterations;
+    ++ws_.iterations;
+    computeTarget(own >= 0 ? own : last + 1, last);
+    ws_.d = ws_.ustar - ws_.u;
+    int blocking = -1;
+    signed char side = 0;
+    const double tau = ratioTest(kmax, blocking, side);
+    if (tau < 1.0) {
+      ws_.u.noalias() += tau * ws_.d;
+      if (tau * ws_.d.norm() <= dir_eps * (1 + ws_.u.norm())) {
+        // Degenerate step: after a few in a row, Bland's smallest-index rule
+        // (for both entering and leaving rows) rules out cycling.
+        if (++ws_.degenerate_steps > 2 * ws_.n + 10) bland_ = true;
+      } else {
+        ws_.degenerate_steps = 0;
+      }
+      activate(blocking, side, k, pre, own);
+      continue;
+    }
+    ws_.u = ws_.ustar;
+    bool flip = false;
+    const int g = wrongSignMultiplier(own, last - (own >= 0 ? 1 : 0), flip);
+    if (g < 0) return Status::Optimal;
+    if (flip) {
+      ws_.rows[g].side = static_cast<signed char>(-ws_.rows[g].side);
+      continue;
+    }
+    deactivate(g, own);
+  }
+}
+
+void ActiveSearch::computeTarget(int from, int last) {
+  // u* = u + sum_b Y_b L_b^{-1} W_b,L^T (e_b - A_b u)  for the blocks from..own
+  // (eq. 31), then the free part of u is removed (minimum norm, Z^T u* = 0).
+  ws_.ustar = ws_.u;
+  for (int b = from; b <= last; ++b) {
+    Block& B = ws_.blocks[b];
+    if (B.r == 0) continue;
+    const int m = B.m(), r = B.r;
+    for (int i = 0; i < m; ++i) {
+      const int g = B.rows[i];
+      ws_.res[i] = ws_.rows[g].target() - ws_.rowDot(g, ws_.ustar);
+    }
+    auto s = ws_.sres.head(r);
+    s.noalias() = B.W.topLeftCorner(m, r).transpose() * ws_.res.head(m);
+    const bool soft = (b % 2 == 1) && b < 2 * ws_.levels;
+    if (soft && opt_.damping > 0) {
+      // min ||L dy - s||^2 + mu^2 ||dy||^2  ->  (L^T L + mu^2 I) dy = L^T s
+      auto Lr = B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
+      auto M = ws_.damp.topLeftCorner(r, r);
+      M.noalias() = B.L.topLeftCorner(r, r).transpose() * Lr;
+      M.diagonal().array() += opt_.damping * opt_.damping;
+      auto rhs = ws_.yseg.head(r);
+      rhs.noalias() = B.L.topLeftCorner(r, r).transpose() * s;
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(M);
+      llt.solveInPlace(rhs);
+      s = rhs;
+    } else {
+      B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>().solveInPlace(s);
+    }
+    ws_.ustar.noalias() += ws_.Y.middleCols(B.c0, r) * s;
+  }
+  const int cz = blockEnd(ws_, last);
+  const int nz = ws_.n - cz;
+  if (nz > 0) {
+    auto z = ws_.yseg.head(nz);
+    z.noalias() = ws_.Y.rightCols(nz).transpose() * ws_.ustar;
+    ws_.ustar.noalias() -= ws_.Y.rightCols(nz) * z;
+  }
+}
+
+double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
+  const double dn = ws_.d.norm();
+  blocking = -1;
+  double best = 1.0;
+  if (dn == 0.0) return 1.0;
+  const int end = ws_.level_offset[kmax + 1];
+  for (int g = 0; g < end; ++g) {
+    const RowInfo& r = ws_.rows[g];
+    if (r.block >= 0 || r.equality) continue;
+    const double ad = ws_.rowDot(g, ws_.d);
+    if (std::abs(ad) <= 1e-12 * r.norm * dn) continue;
+    const double au = ws_.rowDot(g, ws_.u);
+    double t;
+    signed char s;
+    if (ad > 0) {
+      if (r.ub == kInf) continue;
+      t = (r.ub - au) / ad;
+      s = 1;
+    } else {
+      if (r.lb == -kInf) continue;
+      t = (r.lb - au) / ad;
+      s = -1;
+    }
+    t = std::max(t, 0.0);
+    if (t >= 1.0) continue;
+    constexpr double tie = 1e-14;
+    const bool better = blocking < 0 || t < best - tie || (bland_ ? (t <= best + tie && g < blocking) : t < best);
+    if (better) {
+      best = t;
+      blocking = g;
+      side = s;
+    }
+  }
+  return blocking >= 0 ? best : 1.0;
+}
+
+template <typename Visit>
+void ActiveSearch::backSubstitute(int last, Visit&& visit) {
+  // Eq. (39) solved hierarchically on the HCOD: the L rows of block b are the
+  // only rows of blocks <= b acting on its columns, so lambda_b = W_b,L L_b^{-T}
+  // Y_b^T g; then g -= A_b^T lambda_b and the next block up. N rows get 0.
+  for (int b = last; b >= 0; --b) {
+    Block& B = ws_.blocks[b];
+    const int m = B.m(), r = B.r;
+    if (m == 0) continue;
+    auto lam = ws_.lam_rows.head(m);
+    if (r > 0) {
+      auto mu = ws_.yseg.head(r);
+      mu.noalias() = ws_.Y.middleCols(B.c0, r).transpose() * ws_.g;
+      B.L.topLeftCorner(r, r).transpose().triangularView<Eigen::Upper>().solveInPlace(mu);
+      lam.noalias() = B.W.topLeftCorner(m, r) * mu;
+      for (int i = 0; i < m; ++i) ws_.addRowTo(B.rows[i], -lam[i], ws_.g);
+    } else {
+      lam.setZero();
+    }
+    for (int i = 0; i < m; ++i) visit(B.rows[i], lam[i]);
+  }
+}
+
+int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) {
+  const double mtol = opt_.multiplier_tolerance;
+  const double ftol = opt_.feasibility_tolerance;
+  int best = -1;
+  double best_val = 0.0;
+  flip = false;
+  auto consider = [&](int g, double val, bool is_flip) {
+    const bool better = bland_ ? (best < 0 || g < best) : val > best_val;
+    if (better) {
+      best = g;
+      best_val = val;
+      flip = is_flip;
+    }
+  };
+  ws_.g.setZero();
+  if (own >= 0) {
+    // Own rows: the multiplier is the slack itself (eq. 38), lambda = w.
+    const Block& B = ws_.blocks[own];
+    for (int i = 0; i < B.m(); ++i) {
+      const int g = B.rows[i];
+      const RowInfo& r = ws_.rows[g];
+      const double au = ws_.rowDot(g, ws_.u);
+      const double w = au - r.target();
+      ws_.addRowTo(g, -w, ws_.g);
+      if (r.equality) continue;
+      const double scale = mtol * std::max(1.0, r.norm);
+      if ((r.side > 0 && w < -scale) || (r.side < 0 && w > scale)) {
+        const bool beyond_other = r.side > 0 ? au < r.lb : au > r.ub;
+        consider(g, std::abs(w) / std::max(r.norm, 1e-300), beyond_other);
+      }
+    }
+  } else {
+    ws_.g = -ws_.u;  // minimum-norm stage: objective 1/2 ||u||^2
+  }
+  backSubstitute(last_hard_block, [&](int g, double lam) {
+    const RowInfo& r = ws_.rows[g];
+    if (r.equality) return;
+    // Rows violated at their own level's optimum keep their frozen slack
+    // (eq. 36): only rows held exactly at a bound may be released.
+    const double au = ws_.rowDot(g, ws_.u);
+    if (violation(g, au) > ftol * (1 + std::abs(r.target()))) return;
+    const double scale = mtol * std::max(1.0, r.norm);
+    if ((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))
+      consider(g, std::abs(lam) / std::max(r.norm, 1e-300), false);
+  });
+  return best;
+}
+
+void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {
+  RowInfo& r = ws_.rows[g];
+  r.side = side;
+  const auto t0 = Clock::now();
+  if (own >= 0 && r.level == k) {
+    r.block = own;
+    appendRow(ws_, own, g, opt_.rank_threshold);
+  } else {
+    Block& P = ws_.blocks[pre];
+    r.block = pre;
+    if (P.m() < static_cast<int>(P.rows.capacity())) {
+      appendRow(ws_, pre, g, opt_.rank_threshold);
+    } else {
+      P.rows.push_back(g);  // beyond the preallocated size: correct, may allocate
+      buildBlock(ws_, pre, P.c0, opt_.rank_threshold);
+    }
+    if (own >= 0) buildBlock(ws_, own, blockEnd(ws_, pre), opt_.rank_threshold);
+  }
+  ws_.t_decomposition += usSince(t0);
+}
+
+void ActiveSearch::deactivate(int g, int own) {
+  RowInfo& r = ws_.rows[g];
+  const int b = r.block;
+  Block& B = ws_.blocks[b];
+  const int pos = static_cast<int>(std::find(B.rows.begin(), B.rows.end(), g) - B.rows.begin());
+  r.block = -1;
+  const auto t0 = Clock::now();
+  removeRow(ws_, b, pos, opt_.rank_threshold);
+  const int last = own >= 0 ? own : static_cast<int>(ws_.blocks.size()) - 1;
+  if (b < last) rebuildBlocks(ws_, b + 1, last, opt_.rank_threshold);
+  ws_.t_decomposition += usSince(t0);
+}
+
+void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {
+  lambda.setZero();
+  ws_.g.setZero();
+  const Block& B = ws_.blocks[ownBlock(k)];
+  for (int i = 0; i < B.m(); ++i) {
+    const int g = B.rows[i];
+    const double w = ws_.rowDot(g, ws_.u) - ws_.rows[g].target();
+    lambda[g] = w;
+    ws_.addRowTo(g, -w, ws_.g);
+  }
+  backSubstitute(preBlock(k), [&](int g, double lam) { lambda[g] = lam; });
+}
+
+}  // namespace hqp::detail

@@ -1,0 +1,52 @@
+// The primal active-set search of the cascade (paper Sec. VIII, eq. 33-39),
+// level after level on the HCOD (Sec. IX), with the level-to-level (Sec. X) and
+// time (Sec. XI) warm starts, and a last minimum-norm stage.
+#pragma once
+
+#include "hqp/options.hpp"
+#include "workspace.hpp"
+
+namespace hqp::detail {
+
+class ActiveSearch {
+ public:
+  ActiveSearch(Workspace& ws, const SolverOptions& options, bool use_memory);
+
+  /// Solves every level, then the minimum-norm stage when inequalities exist.
+  Status run();
+
+  /// Multipliers of level k's problem at the final point (Result::lambda[k]).
+  void levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda);
+
+ private:
+  Status solveLevel(int k);  ///< k == levels: the minimum-norm stage
+  void initialOwnRows(int k);
+  bool tryHardGuess(int k, int pre, int own);
+  /// ustar = LSE optimum of blocks from..last with the current point fixed
+  /// before them and no component after them (eq. 31).
+  void computeTarget(int from, int last);
+  /// Largest step in [0, 1] along d keeping inactive rows of levels <= kmax feasible.
+  double ratioTest(int kmax, int& blocking, signed char& side);
+  /// Finds an active row whose multiplier has the wrong sign (eq. 38-39);
+  /// returns its global index or -1. For own rows, flip tells that the row is
+  /// beyond its other bound: switch sides instead of releasing it.
+  int wrongSignMultiplier(int own, int last_hard_block, bool& flip);
+  void activate(int g, signed char side, int k, int pre, int own);
+  void deactivate(int g, int own);
+  /// Back-substitution of the multipliers of blocks last..0 for the gradient in ws.g.
+  /// Calls visit(global_row, lambda) for every row of those blocks.
+  template <typename Visit>
+  void backSubstitute(int last, Visit&& visit);
+  double violation(int g, double au) const;
+  std::int64_t rowId(int g) const;
+  int findRow(int level, std::int64_t id) const;
+
+  Workspace& ws_;
+  const SolverOptions& opt_;
+  bool use_memory_;
+  int max_iterations_;
+  bool bland_ = false;
+  bool has_inequalities_ = false;
+};
+
+}  // namespace hqp::detail

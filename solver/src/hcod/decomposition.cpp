@@ -1,0 +1,151 @@
+#include "decomposition.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Householder>
+
+namespace hqp::detail {
+namespace {
+
+/// a <- c a + s b,  b <- -s a + c b  (a plane rotation of two rows or columns).
+template <typename A, typename B>
+void rotate(A&& a, B&& b, double c, double s) {
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
+    const double x = a[j], y = b[j];
+    a[j] = c * x + s * y;
+    b[j] = -s * x + c * y;
+  }
+}
+
+bool addsRank(double rho, double row_norm, double threshold) {
+  return rho > threshold * std::max(1.0, row_norm);
+}
+
+/// Folds a dependent row x (entries 0..r-1 in the block's columns) into the
+/// lower-triangular L by Givens rotations from the last column to the first;
+/// x ends at zero (an N row) and W's columns are rotated alike (A = W H).
+void foldDependentRow(Block& B, RowRef x, int wcol, int m) {
+  for (int p = B.r - 1; p >= 0; --p) {
+    const double b = x[p];
+    if (b == 0.0) continue;
+    const double a = B.L(p, p);
+    const double rho = std::hypot(a, b);
+    const double c = a / rho, s = b / rho;
+    rotate(B.L.row(p).head(p + 1), x.head(p + 1), c, s);
+    rotate(B.W.col(p).head(m), B.W.col(wcol).head(m), c, s);
+  }
+}
+
+/// Row-wise reduction of the block whose coordinates (m rows, nf columns
+/// relative to Y column B.c0) are in ws.D. Householders act on Y columns
+/// [c0 + r, c0 + nf). Fills B.r, B.L, B.W.
+void factorize(Workspace& ws, Block& B, int m, int nf, double threshold) {
+  auto D = ws.D.topLeftCorner(m, nf);
+  int r = 0;
+  ws.nrows.clear();
+  for (int i = 0; i < m; ++i) {
+    const RowInfo& info = ws.rows[B.rows[i]];
+    const double rho = r < nf ? D.row(i).segment(r, nf - r).norm() : 0.0;
+    if (r < nf && addsRank(rho, info.norm, threshold)) {
+      const int len = nf - r;
+      double tau = 0, beta = 0;
+      auto essential = ws.hh_essential.head(len - 1);
+      D.row(i).segment(r, len).makeHouseholder(essential, tau, beta);
+      if (i + 1 < m) D.block(i + 1, r, m - i - 1, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+      ws.Y.middleCols(B.c0 + r, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+      B.L.row(r).head(r) = D.row(i).head(r);
+      B.L(r, r) = beta;
+      ws.lrow_of[r] = i;
+      ++r;
+    } else {
+      // Dependent on the rows above: its part beyond the current rank is below
+      // the threshold and is dropped (it would not be rotated by later reflectors).
+      if (r < nf) D.row(i).segment(r, nf - r).setZero();
+      ws.nrows.push_back(i);
+    }
+  }
+  B.r = r;
+  auto W = B.W.topLeftCorner(m, m);
+  W.setZero();
+  for (int p = 0; p < r; ++p) W(ws.lrow_of[p], p) = 1.0;
+  for (int q = 0; q < static_cast<int>(ws.nrows.size()); ++q) W(ws.nrows[q], r + q) = 1.0;
+  for (int q = 0; q < static_cast<int>(ws.nrows.size()); ++q)
+    foldDependentRow(B, D.row(ws.nrows[q]).head(r), r + q, m);
+}
+
+}  // namespace
+
+void buildBlock(Workspace& ws, int b, int c0, double threshold) {
+  Block& B = ws.blocks[b];
+  B.c0 = c0;
+  B.r = 0;
+  const int m = B.m();
+  const int nf = ws.n - c0;
+  if (m == 0) return;
+  for (int i = 0; i < m; ++i) ws.rowCoordinates(B.rows[i], c0, ws.D.row(i).head(nf));
+  factorize(ws, B, m, nf, threshold);
+}
+
+void appendRow(Workspace& ws, int b, int g, double threshold) {
+  Block& B = ws.blocks[b];
+  const int m = B.m();  // before insertion
+  const int r = B.r;
+  const int nf = ws.n - B.c0;
+  auto x = ws.D.row(0).head(nf);
+  ws.rowCoordinates(g, B.c0, x);
+  B.rows.push_back(g);
+  auto W = B.W.topLeftCorner(m + 1, m + 1);
+  W.row(m).setZero();
+  W.col(m).setZero();
+  const double rho = r < nf ? x.segment(r, nf - r).norm() : 0.0;
+  if (r < nf && addsRank(rho, ws.rows[g].norm, threshold)) {
+    const int len = nf - r;
+    double tau = 0, beta = 0;
+    auto essential = ws.hh_essential.head(len - 1);
+    x.segment(r, len).makeHouseholder(essential, tau, beta);
+    ws.Y.middleCols(B.c0 + r, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+    B.L.row(r).head(r) = x.head(r);
+    B.L(r, r) = beta;
+    // The new L row takes W column r; the N columns shift right by one.
+    for (int j = m - 1; j >= r; --j) W.col(j + 1) = W.col(j);
+    W.col(r).setZero();
+    W(m, r) = 1.0;
+    B.r = r + 1;
+  } else {
+    if (r < nf) x.segment(r, nf - r).setZero();
+    W(m, m) = 1.0;
+    foldDependentRow(B, x.head(r), m, m + 1);
+  }
+}
+
+void removeRow(Workspace& ws, int b, int pos, double threshold) {
+  Block& B = ws.blocks[b];
+  const int m = B.m();
+  const int r = B.r;
+  // Coordinates of the remaining rows in the block's own columns: rows of W L.
+  int k = 0;
+  for (int i = 0; i < m; ++i) {
+    if (i == pos) continue;
+    ws.D.row(k).head(r).noalias() =
+        B.W.row(i).head(r) * B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
+    ++k;
+  }
+  B.rows.erase(B.rows.begin() + pos);
+  if (m - 1 == 0 || r == 0) {
+    B.r = 0;
+    if (m - 1 > 0) B.W.topLeftCorner(m - 1, m - 1).setIdentity();
+    return;
+  }
+  factorize(ws, B, m - 1, r, threshold);
+}
+
+void rebuildBlocks(Workspace& ws, int first, int last, double threshold) {
+  int c0 = first == 0 ? 0 : blockEnd(ws, first - 1);
+  for (int b = first; b <= last; ++b) {
+    buildBlock(ws, b, c0, threshold);
+    c0 = blockEnd(ws, b);
+  }
+}
+
+}  // namespace hqp::detail

@@ -1,0 +1,104 @@
+#include "workspace.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hqp::detail {
+
+bool Workspace::resize(const Problem& p) {
+  const int L = static_cast<int>(p.levels.size());
+  bool same = (p.n == n && L == levels);
+  if (same)
+    for (int k = 0; k < L; ++k) same = same && (level_rows[k] == p.levels[k].rows());
+  if (same) return false;
+
+  const bool layout_kept = (p.n == n && L == levels);  // rows may have appeared/disappeared
+  n = p.n;
+  levels = L;
+  level_rows.resize(L);
+  level_offset.assign(L + 1, 0);
+  int max_level_rows = 0;
+  for (int k = 0; k < L; ++k) {
+    level_rows[k] = p.levels[k].rows();
+    level_offset[k + 1] = level_offset[k] + level_rows[k];
+    max_level_rows = std::max(max_level_rows, level_rows[k]);
+  }
+  const int total = level_offset[L];
+  rows.assign(total, RowInfo{});
+
+  Y.resize(n, n);
+  blocks.assign(2 * L + 1, Block{});
+  for (int b = 0; b < 2 * L + 1; ++b) {
+    // Own blocks hold at most their level's rows; pre blocks hold rows of
+    // higher levels, full rank, so at most n (a cap we also give the final block).
+    const bool own = (b % 2 == 1) && b < 2 * L;
+    const int cap = own ? std::max(1, level_rows[b / 2]) : std::max(1, std::min(n, total));
+    blocks[b].rows.reserve(cap);
+    blocks[b].W.resize(cap, cap);
+    const int lcap = std::min(cap, n);
+    blocks[b].L.resize(lcap, lcap);
+  }
+  const int max_block_rows = std::max({max_level_rows, std::min(n, total), 1});
+  u.resize(n);
+  ustar.resize(n);
+  d.resize(n);
+  g.resize(n);
+  yseg.resize(n);
+  scratch_n.resize(n);
+  hh_essential.resize(n);
+  hh_work.resize(std::max(n, max_block_rows) + 1);
+  res.resize(max_block_rows);
+  sres.resize(n);
+  lam_rows.resize(max_block_rows);
+  D.resize(max_block_rows + 1, n);
+  damp.resize(n, n);
+  lrow_of.resize(n + 1);
+  nrows.reserve(max_block_rows + 1);
+  scratch_rows.reserve(total + 1);
+
+  if (!layout_kept) {
+    memory.assign(2 * L + 1, {});
+    memory_valid = false;
+  }
+  // Row ids carry the remembered rows across a change of row counts.
+  for (auto& m : memory) m.reserve(std::max(n, max_level_rows) + 1);
+
+  result.u.resize(n);
+  result.w.resize(L);
+  result.active.resize(L);
+  result.lambda.resize(L);
+  for (int k = 0; k < L; ++k) {
+    result.w[k].resize(level_rows[k]);
+    result.active[k].reserve(level_rows[k]);
+    result.lambda[k].resize(level_offset[k + 1]);
+  }
+  result.message.reserve(256);
+  return true;
+}
+
+double Workspace::rowDot(int gi, const Eigen::VectorXd& x) const {
+  const RowInfo& r = rows[gi];
+  if (r.bound_var >= 0) return r.bound_coef * x[r.bound_var];
+  return problem->levels[r.level].A.row(r.row).dot(x);
+}
+
+void Workspace::addRowTo(int gi, double alpha, Eigen::VectorXd& out) const {
+  const RowInfo& r = rows[gi];
+  if (r.bound_var >= 0) {
+    out[r.bound_var] += alpha * r.bound_coef;
+    return;
+  }
+  out.noalias() += alpha * problem->levels[r.level].A.row(r.row).transpose();
+}
+
+void Workspace::rowCoordinates(int gi, int c0, RowRef out) const {
+  const RowInfo& r = rows[gi];
+  const int nf = n - c0;
+  if (r.bound_var >= 0) {
+    out = r.bound_coef * Y.row(r.bound_var).tail(nf);
+    return;
+  }
+  out.noalias() = problem->levels[r.level].A.row(r.row) * Y.rightCols(nf);
+}
+
+}  // namespace hqp::detail
