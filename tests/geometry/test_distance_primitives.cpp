@@ -1,0 +1,204 @@
+// Signed distances against analytic formulas (sphere-sphere, capsule-capsule), witness points,
+// normals, distance Jacobians by finite differences (apart, near contact, in penetration), and
+// the velocity-damper row.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "hqp/geometry/collision_model.hpp"
+#include "hqp/geometry/distance.hpp"
+#include "hqp/geometry/kinematics.hpp"
+#include "robots.hpp"
+
+using namespace hqp::geometry;
+
+namespace {
+
+/// Closest distance between segments [p0, p1] and [q0, q1] (clamped parametric minimisation).
+double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                       const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.dot(d1), e = d2.dot(d2), f = d2.dot(r), c = d1.dot(r), b = d1.dot(d2);
+  const double denom = a * e - b * b;
+  double s = denom > 1e-14 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  double t = (b * s + f) / e;
+  if (t < 0.0) {
+    t = 0.0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (t > 1.0) {
+    t = 1.0;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
+  return ((p0 + s * d1) - (q0 + t * d2)).norm();
+}
+
+struct Scene {
+  Model model = loadModel(test::dataDir() + "/planar_2link.urdf");
+  CollisionModel collision = loadCollisionModel(model, test::dataDir() + "/planar_2link.urdf");
+};
+
+Eigen::Isometry3d pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& r) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = r.toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
+/// FD check of J_d for pair k at q.
+void checkDistanceJacobian(const Model& m, const CollisionModel& c, const Eigen::VectorXd& q, int k,
+                           double tol, const std::string& where) {
+  Data d(m);
+  CollisionData cd(m, c);
+  PairDistance at, plus, minus;
+  at.J_d = plus.J_d = minus.J_d = Eigen::RowVectorXd::Zero(m.nv);
+  forwardKinematics(m, d, q);
+  updateGeometryPlacements(d, c, cd);
+  computePairDistance(m, d, c, cd, k, at);
+  const double eps = 1e-6;
+  for (int i = 0; i < m.nv; ++i) {
+    forwardKinematics(m, d, test::perturb(m, q, i, eps));
+    updateGeometryPlacements(d, c, cd);
+    computePairDistance(m, d, c, cd, k, plus);
+    forwardKinematics(m, d, test::perturb(m, q, i, -eps));
+    updateGeometryPlacements(d, c, cd);
+    computePairDistance(m, d, c, cd, k, minus);
+    const double fd = (plus.distance - minus.distance) / (2 * eps);
+    EXPECT_NEAR(at.J_d[i], fd, tol) << where << " d = " << at.distance << " column " << i;
+  }
+}
+
+}  // namespace
+
+TEST(DistancePrimitives, SphereSphereAnalytic) {
+  Scene s;
+  ShapeSpec ball;
+  ball.type = ShapeType::kSphere;
+  ball.radius = 0.2;
+  const Eigen::Vector3d c_obs(1.2, 0.35, 0.1);
+  addObstacle(s.collision, "ball", ball, pose(c_obs, Eigen::Quaterniond::Identity()));
+  const int sphere = s.collision.bodyId("link2");
+  int pair = -1;
+  for (size_t k = 0; k < s.collision.pairs.size(); ++k)
+    if (s.collision.pairs[k].first == sphere && s.collision.pairs[k].second == s.collision.bodyId("ball")) pair = k;
+  ASSERT_GE(pair, 0);
+  Data d(s.model);
+  CollisionData cd(s.model, s.collision);
+  PairDistance out;
+  out.J_d = Eigen::RowVectorXd::Zero(s.model.nv);
+  int penetrating = 0;
+  for (double q2 = -1.5; q2 <= 1.5; q2 += 0.05) {
+    Eigen::VectorXd q(3);
+    q << 0.0, q2, 0.0;
+    forwardKinematics(s.model, d, q);
+    updateGeometryPlacements(d, s.collision, cd);
+    computePairDistance(s.model, d, s.collision, cd, pair, out);
+    const Eigen::Vector3d c_link = d.X_WJ[1] * Eigen::Vector3d(0.4, 0, 0);
+    const double expected = (c_link - c_obs).norm() - 0.3;
+    EXPECT_NEAR(out.distance, expected, 1e-12) << "q2 = " << q2;
+    const Eigen::Vector3d n_expected = (c_link - c_obs).normalized();
+    EXPECT_LT((out.n_W - n_expected).norm(), 1e-12) << "q2 = " << q2;
+    EXPECT_LT((out.p_W1 - (c_link - 0.1 * n_expected)).norm(), 1e-12);
+    EXPECT_LT((out.p_W2 - (c_obs + 0.2 * n_expected)).norm(), 1e-12);
+    penetrating += expected < 0 ? 1 : 0;
+  }
+  EXPECT_GT(penetrating, 3);  // the sweep goes through contact
+}
+
+TEST(DistancePrimitives, CapsuleCapsuleAnalytic) {
+  Scene s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int apart = 0, inside = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    CollisionModel c = s.collision;
+    ShapeSpec cap;
+    cap.type = ShapeType::kCapsule;
+    cap.radius = 0.03 + 0.02 * (u(rng) + 1.0);
+    cap.length = 0.3 + 0.2 * u(rng);
+    const Eigen::Quaterniond r = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized());
+    const Eigen::Vector3d p(0.5 + 0.4 * u(rng), 0.12 * u(rng), 0.1 + 0.2 * u(rng));
+    const Eigen::Isometry3d X_WO = pose(p, r);
+    addObstacle(c, "capsule", cap, X_WO);
+    const int pair = static_cast<int>(c.pairs.size()) - 2;  // link1 capsule vs obstacle
+    ASSERT_EQ(c.bodies[c.pairs[pair].first].shape.type, ShapeType::kCapsule);
+    Data d(s.model);
+    CollisionData cd(s.model, c);
+    PairDistance out;
+    out.J_d = Eigen::RowVectorXd::Zero(s.model.nv);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(3);
+    forwardKinematics(s.model, d, q);
+    updateGeometryPlacements(d, c, cd);
+    computePairDistance(s.model, d, c, cd, pair, out);
+    const Eigen::Vector3d a0(0.1, 0, 0.1), a1(0.9, 0, 0.1);
+    const Eigen::Vector3d b0 = X_WO * Eigen::Vector3d(0, 0, -0.5 * cap.length),
+                          b1 = X_WO * Eigen::Vector3d(0, 0, 0.5 * cap.length);
+    const double expected = segmentDistance(a0, a1, b0, b1) - 0.05 - cap.radius;
+    EXPECT_NEAR(out.distance, expected, 1e-12) << "trial " << trial;
+    (expected > 0 ? apart : inside)++;
+    checkDistanceJacobian(s.model, c, q, pair, 1e-6, "capsule trial " + std::to_string(trial));
+  }
+  EXPECT_GT(apart, 5);
+  EXPECT_GT(inside, 2);
+}
+
+TEST(DistancePrimitives, JacobianNearContactAndPenetrating) {
+  Scene s;
+  ShapeSpec ball;
+  ball.type = ShapeType::kSphere;
+  ball.radius = 0.2;
+  addObstacle(s.collision, "ball", ball, pose(Eigen::Vector3d(1.2, 0.35, 0.1), Eigen::Quaterniond::Identity()));
+  const int pair = static_cast<int>(s.collision.pairs.size()) - 1;  // link2 sphere vs ball
+  Data d(s.model);
+  CollisionData cd(s.model, s.collision);
+  PairDistance out;
+  out.J_d = Eigen::RowVectorXd::Zero(s.model.nv);
+  for (double target : {0.03, 1e-4, -0.01, -0.05}) {
+    // Find q2 with the requested distance by bisection on the analytic distance.
+    double lo = -1.5, hi = std::atan2(0.28, 0.16);  // hi: the centres coincide
+    auto dist = [&](double q2) {
+      Eigen::VectorXd q(3);
+      q << 0.0, q2, 0.0;
+      forwardKinematics(s.model, d, q);
+      return ((d.X_WJ[1] * Eigen::Vector3d(0.4, 0, 0)) - Eigen::Vector3d(1.2, 0.35, 0.1)).norm() - 0.3;
+    };
+    ASSERT_GT(dist(lo), target);
+    ASSERT_LT(dist(hi), target);
+    for (int it = 0; it < 60; ++it) ((dist(0.5 * (lo + hi)) > target) ? lo : hi) = 0.5 * (lo + hi);
+    Eigen::VectorXd q(3);
+    q << 0.0, 0.5 * (lo + hi), 0.0;
+    forwardKinematics(s.model, d, q);
+    updateGeometryPlacements(d, s.collision, cd);
+    computePairDistance(s.model, d, s.collision, cd, pair, out);
+    EXPECT_NEAR(out.distance, target, 1e-9);
+    checkDistanceJacobian(s.model, s.collision, q, pair, 1e-6, "sphere d=" + std::to_string(target));
+  }
+}
+
+TEST(DistancePrimitives, MarginBroadPhaseAndDamperRow) {
+  Scene s;
+  ShapeSpec ball;
+  ball.type = ShapeType::kSphere;
+  ball.radius = 0.2;
+  addObstacle(s.collision, "near", ball, pose(Eigen::Vector3d(1.4, 0.0, 0.1 + 0.32), Eigen::Quaterniond::Identity()));
+  addObstacle(s.collision, "far", ball, pose(Eigen::Vector3d(5.0, 5.0, 5.0), Eigen::Quaterniond::Identity()));
+  Data d(s.model);
+  CollisionData cd(s.model, s.collision);
+  forwardKinematics(s.model, d, Eigen::VectorXd::Zero(3));
+  DistanceOptions opt;
+  opt.margin = 0.05;
+  const int n = computeDistances(s.model, d, s.collision, cd, opt);
+  ASSERT_EQ(n, 1);  // link2 sphere (centre (1.4, 0, 0.1), r 0.1) vs "near": d = 0.32 - 0.3 = 0.02
+  EXPECT_NEAR(cd.distances[0].distance, 0.02, 1e-6);
+  EXPECT_LT(cd.num_narrow_phase, static_cast<int>(s.collision.pairs.size()));  // "far" rejected early
+  DamperParams p;
+  p.d_i = 0.05;
+  p.d_s = 0.01;
+  p.xi = 2.0;
+  EXPECT_NEAR(damperLowerBound(cd.distances[0], p), -2.0 * (0.02 - 0.01) / 0.04, 1e-6);
+  Eigen::MatrixXd A(4, s.model.nv);
+  Eigen::VectorXd lb(4);
+  ASSERT_EQ(fillDamperRows(cd, p, A, lb), 1);
+  EXPECT_EQ(A.row(0), cd.distances[0].J_d);
+  // Moving the link up (+z) is impossible for the planar arm; the slider moves another body.
+  EXPECT_EQ(cd.distances[0].J_d[2], 0.0);
+}
