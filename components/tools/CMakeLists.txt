@@ -1,0 +1,12 @@
+# Command-line tools (no solver/geometry dependency).
+add_executable(hqp-topic
+  hqp_topic.cpp
+  topic_list.cpp
+  topic_echo.cpp
+  topic_hz.cpp
+  topic_reader.cpp
+  raw_type.cpp)
+target_link_libraries(hqp-topic PRIVATE hqp_dds_common)
+
+add_executable(hqp-test-pub hqp_test_pub.cpp)
+target_link_libraries(hqp-test-pub PRIVATE hqp_dds_common)

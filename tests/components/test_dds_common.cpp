@@ -1,0 +1,112 @@
+// hqp_dds_common without any process: options, topic names, the profile file and its
+// network rule, QoS presets, the registry.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include <fastdds/rtps/transport/UDPTransportDescriptor.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+#include "hqp_dds/json.hpp"
+#include "hqp_dds/participant.hpp"
+#include "hqp_dds/qos.hpp"
+#include "hqp_dds/registry.hpp"
+#include "hqp_dds/samples.hpp"
+#include "hqp_dds/topics.hpp"
+
+namespace {
+
+using namespace hqp::dds;
+namespace rtps = eprosima::fastdds::rtps;
+
+TEST(Topics, NamesFollowTheRos2Convention) {
+  EXPECT_EQ(topic_name("", "robot_state"), "rt/robot_state");
+  EXPECT_EQ(topic_name("talos/left", "robot_state"), "rt/talos/left/robot_state");
+  EXPECT_TRUE(valid_namespace(""));
+  EXPECT_TRUE(valid_namespace("robot_2/arm"));
+  EXPECT_FALSE(valid_namespace("/robot"));
+  EXPECT_FALSE(valid_namespace("robot/"));
+  EXPECT_FALSE(valid_namespace("a//b"));
+  EXPECT_FALSE(valid_namespace("a-b"));
+}
+
+TEST(Options, FlagsOverrideEnvironment) {
+  ::setenv("HQP_DOMAIN_ID", "7", 1);
+  ::setenv("HQP_NAMESPACE", "env_ns", 1);
+  const char* argv[] = {"prog", "--domain=9", "x", "--ns", "flag_ns", "--dds-profile", "p", "y"};
+  DdsOptions o;
+  auto rest = parse_dds_flags(8, const_cast<char**>(argv), o);
+  EXPECT_EQ(o.domain_id, 9);
+  EXPECT_EQ(o.ns, "flag_ns");
+  EXPECT_EQ(o.participant_profile, "p");
+  EXPECT_EQ(rest, (std::vector<std::string>{"x", "y"}));
+  EXPECT_EQ(options_from_env().domain_id, 7);
+  EXPECT_EQ(options_from_env().ns, "env_ns");
+  ::setenv("HQP_DOMAIN_ID", "300", 1);
+  EXPECT_THROW(options_from_env(), std::invalid_argument);
+  ::unsetenv("HQP_DOMAIN_ID");
+  ::unsetenv("HQP_NAMESPACE");
+  const char* bad[] = {"prog", "--namespace", "/x"};
+  EXPECT_THROW(parse_dds_flags(3, const_cast<char**>(bad), o), std::invalid_argument);
+}
+
+TEST(Profile, EveryProfileKeepsUdpOnLoopback) {
+  for (const char* name : {"hqp_local", "hqp_udp_loopback", "hqp_shm_only"}) {
+    SCOPED_TRACE(name);
+    DdsOptions o = options_from_env();
+    o.participant_profile = name;
+    fdds::DomainParticipantQos qos;
+    ASSERT_NO_THROW(qos = load_participant_qos(o));
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    for (const auto& t : qos.transport().user_transports) {
+      if (auto udp = std::dynamic_pointer_cast<rtps::UDPTransportDescriptor>(t)) {
+        EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
+      }
+    }
+    EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod,
+              eprosima::fastrtps::Duration_t(0, 500000000));
+  }
+}
+
+TEST(Profile, RefusesWhatBreaksTheNetworkRule) {
+  DdsOptions o = options_from_env();
+  o.participant_profile = "no_such_profile";
+  EXPECT_THROW(load_participant_qos(o), DdsError);
+  o = options_from_env();
+  o.profiles_file = "/nonexistent/profiles.xml";
+  EXPECT_THROW(load_participant_qos(o), DdsError);
+
+  fdds::DomainParticipantQos builtin;  // Fast DDS defaults: builtin transports on
+  EXPECT_THROW(check_transports(builtin), DdsError);
+  fdds::DomainParticipantQos open_udp;
+  open_udp.transport().use_builtin_transports = false;
+  open_udp.transport().user_transports.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+  EXPECT_THROW(check_transports(open_udp), DdsError);
+}
+
+TEST(Qos, PresetsMatchTheDocumentation) {
+  const auto w = stream_writer_qos();
+  EXPECT_EQ(w.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(w.history().depth, 1);
+  EXPECT_EQ(w.deadline().period, eprosima::fastrtps::Duration_t(0, 20000000));
+  EXPECT_EQ(w.liveliness().lease_duration, eprosima::fastrtps::Duration_t(0, 50000000));
+  EXPECT_LT(w.liveliness().announcement_period, w.liveliness().lease_duration);
+  EXPECT_EQ(stream_reader_qos(kUntimed).deadline().period, eprosima::fastrtps::c_TimeInfinite);
+  const auto l = latched_reader_qos();
+  EXPECT_EQ(l.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(l.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+}
+
+TEST(Registry, KnowsEveryMessageWithRos2TypeNames) {
+  ASSERT_EQ(known_types().size(), 6u);
+  EXPECT_EQ(find_known_type("JointState")->wire_name, "sensor_msgs::msg::dds_::JointState_");
+  EXPECT_EQ(find_known_type("robot_state")->wire_name, "hqp_msgs::msg::dds_::RobotState_");
+  EXPECT_TRUE(find_known_type("ConstraintBlock")->keyed);
+  EXPECT_TRUE(find_known_type("TaskTarget")->latched);
+  EXPECT_EQ(find_known_type("nothing"), nullptr);
+  const std::string j = to_json(samples::constraint_block(3));
+  EXPECT_NE(j.find("\"rows\":2"), std::string::npos) << j;
+  EXPECT_NE(j.find("null"), std::string::npos) << "infinite bounds print as null: " << j;
+}
+
+}  // namespace
