@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/Cholesky>
 
@@ -96,13 +98,19 @@ void ActiveSearch::initialOwnRows(int k) {
   }
 }
 
-bool ActiveSearch::tryHardGuess(int k, int pre, int own) {
+bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
   // Time warm start (Sec. XI): the rows of higher levels that level k held at
-  // the previous control step are guessed active. The LSE with them is solved
-  // from the previous level's optimum; if that point keeps every inactive row
-  // feasible it is taken as the start, else the guess is dropped (the search
-  // then finds the rows again by blocking steps).
+  // the previous control step are guessed active, and the LSE with them is
+  // solved from the previous level's optimum. Rows that this point would
+  // violate join the guess (one LSE each, like the blocking steps they
+  // replace) until the point keeps every inactive row feasible: it is then a
+  // valid start of the primal search, which releases wrong guesses by their
+  // multipliers. A guess that cannot be completed is dropped.
   Block& P = ws_.blocks[pre];
+  const int own = last == pre ? -1 : last;
+  const int kmax = std::min(k, ws_.levels - 1);
+  const auto t0 = Clock::now();
+  int added = 0;
   for (const RememberedRow& m : ws_.memory[pre]) {
     if (m.level >= std::min(k, ws_.levels)) continue;
     const int g = findRow(m.level, m.id);
@@ -110,27 +118,48 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int own) {
     if (P.m() >= static_cast<int>(P.rows.capacity())) break;
     RowInfo& r = ws_.rows[g];
     if ((m.side < 0 && r.lb == -kInf) || (m.side > 0 && r.ub == kInf)) continue;
+    if (!appendRow(ws_, pre, g, opt_.rank_threshold, /*require_rank=*/true)) continue;
     r.side = m.side;
     r.block = pre;
-    P.rows.push_back(g);
+    ++added;
   }
-  if (P.m() == 0) return false;
-  const auto t0 = Clock::now();
-  rebuildBlocks(ws_, pre, own, opt_.rank_threshold);
-  computeTarget(pre, own);
-  ws_.d = ws_.ustar - ws_.u;
-  int blocking = -1;
-  signed char side = 0;
-  const double tau = ratioTest(std::min(k, ws_.levels - 1), blocking, side);
-  bool accepted = tau >= 1.0;
-  // Dependent guesses (not adding rank) are not held by the LSE: drop them.
-  if (accepted && P.r < P.m()) accepted = false;
+  if (added == 0) {
+    ws_.t_warm += usSince(t0);
+    return false;
+  }
+  if (own >= 0) buildBlock(ws_, own, blockEnd(ws_, pre), opt_.rank_threshold);
+  bool accepted = false;
+  for (int expansion = 0; expansion <= ws_.n; ++expansion) {
+    if (ws_.iterations >= max_iterations_) break;
+    ++ws_.iterations;
+    computeTarget(pre, last);
+    ws_.d = ws_.ustar - ws_.u;
+    int blocking = -1;
+    signed char side = 0;
+    if (ratioTest(kmax, blocking, side) >= 1.0) {
+      accepted = true;
+      break;
+    }
+    RowInfo& r = ws_.rows[blocking];
+    if (own >= 0 && r.level == k) {
+      r.side = side;
+      r.block = own;
+      appendRow(ws_, own, blocking, opt_.rank_threshold);
+      continue;
+    }
+    if (P.m() >= static_cast<int>(P.rows.capacity())) break;
+    const bool ok = own >= 0 ? appendHardRow(ws_, pre, own, blocking, opt_.rank_threshold, true)
+                             : appendRow(ws_, pre, blocking, opt_.rank_threshold, true);
+    if (!ok) break;
+    r.side = side;
+    r.block = pre;
+  }
   if (accepted) {
     ws_.u = ws_.ustar;
   } else {
     for (int g : P.rows) ws_.rows[g].block = -1;
     P.rows.clear();
-    rebuildBlocks(ws_, pre, own, opt_.rank_threshold);
+    rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
   }
   ws_.t_warm += usSince(t0);
   return accepted;
@@ -182,9 +211,11 @@ Status ActiveSearch::solveLevel(int k) {
         ws_.degenerate_steps = 0;
       }
       activate(blocking, side, k, pre, own);
+      if (std::getenv("HQP_DEBUG")) fprintf(stderr, "activate %d (level %d) at level %d: err %g\n", blocking, ws_.rows[blocking].level, k, decompositionError(ws_, last));
       continue;
     }
     ws_.u = ws_.ustar;
+    if (std::getenv("HQP_DEBUG")) { fprintf(stderr, "level %d full step: u.norm %.12g\n", k, ws_.u.norm()); for (int b=0;b<=last;++b) fprintf(stderr, "  block %d c0 %d r %d m %d\n", b, ws_.blocks[b].c0, ws_.blocks[b].r, ws_.blocks[b].m()); }
     bool flip = false;
     const int g = wrongSignMultiplier(own, last - (own >= 0 ? 1 : 0), flip);
     if (g < 0) return Status::Optimal;
@@ -192,6 +223,7 @@ Status ActiveSearch::solveLevel(int k) {
       ws_.rows[g].side = static_cast<signed char>(-ws_.rows[g].side);
       continue;
     }
+    if (std::getenv("HQP_DEBUG")) fprintf(stderr, "deactivate %d (level %d, block %d, side %d) at level %d\n", g, ws_.rows[g].level, ws_.rows[g].block, ws_.rows[g].side, k);
     deactivate(g, own);
   }
 }
@@ -354,12 +386,13 @@ void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {
     Block& P = ws_.blocks[pre];
     r.block = pre;
     if (P.m() < static_cast<int>(P.rows.capacity())) {
-      appendRow(ws_, pre, g, opt_.rank_threshold);
+      if (own >= 0 && !std::getenv("HQP_REBUILD")) appendHardRow(ws_, pre, own, g, opt_.rank_threshold);
+      else if (own >= 0) { appendRow(ws_, pre, g, opt_.rank_threshold); buildBlock(ws_, own, blockEnd(ws_, pre), opt_.rank_threshold); }
+      else appendRow(ws_, pre, g, opt_.rank_threshold);
     } else {
       P.rows.push_back(g);  // beyond the preallocated size: correct, may allocate
-      buildBlock(ws_, pre, P.c0, opt_.rank_threshold);
+      rebuildBlocks(ws_, pre, own >= 0 ? own : pre, opt_.rank_threshold);
     }
-    if (own >= 0) buildBlock(ws_, own, blockEnd(ws_, pre), opt_.rank_threshold);
   }
   ws_.t_decomposition += usSince(t0);
 }

@@ -87,19 +87,21 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold) {
   factorize(ws, B, m, nf, threshold);
 }
 
-void appendRow(Workspace& ws, int b, int g, double threshold) {
+bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank) {
   Block& B = ws.blocks[b];
   const int m = B.m();  // before insertion
   const int r = B.r;
   const int nf = ws.n - B.c0;
   auto x = ws.D.row(0).head(nf);
   ws.rowCoordinates(g, B.c0, x);
+  const double rho = r < nf ? x.segment(r, nf - r).norm() : 0.0;
+  const bool independent = r < nf && addsRank(rho, ws.rows[g].norm, threshold);
+  if (require_rank && !independent) return false;
   B.rows.push_back(g);
   auto W = B.W.topLeftCorner(m + 1, m + 1);
   W.row(m).setZero();
   W.col(m).setZero();
-  const double rho = r < nf ? x.segment(r, nf - r).norm() : 0.0;
-  if (r < nf && addsRank(rho, ws.rows[g].norm, threshold)) {
+  if (independent) {
     const int len = nf - r;
     double tau = 0, beta = 0;
     auto essential = ws.hh_essential.head(len - 1);
@@ -117,6 +119,88 @@ void appendRow(Workspace& ws, int b, int g, double threshold) {
     W(m, m) = 1.0;
     foldDependentRow(B, x.head(r), m, m + 1);
   }
+  return true;
+}
+
+bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, bool require_rank) {
+  Block& P = ws.blocks[pre];
+  Block& O = ws.blocks[own];
+  const int n = ws.n;
+  const int rp = P.r;
+  const int c_own = P.c0 + rp;
+  const int ro = O.r;
+  if (O.m() == 0 || ro == 0) {
+    const bool added = appendRow(ws, pre, g, threshold, require_rank);
+    O.c0 = blockEnd(ws, pre);
+    return added;
+  }
+  const int nf = n - P.c0;
+  auto x = ws.D.row(0).head(nf);
+  ws.rowCoordinates(g, P.c0, x);
+  if (!addsRank(x.segment(rp, nf - rp).norm(), ws.rows[g].norm, threshold)) {
+    if (require_rank) return false;
+    return appendRow(ws, pre, g, threshold);  // dependent: folded into pre, no column moves
+  }
+  const int cz = c_own + ro;  // first free column
+  const int nz = n - cz;
+  const int off = c_own - P.c0;  // position of own's first column in x
+  // (a) the part beyond own is gathered into column cz (own rows are zero there).
+  if (nz > 1) {
+    double tau = 0, beta = 0;
+    auto essential = ws.hh_essential.head(nz - 1);
+    x.segment(cz - P.c0, nz).makeHouseholder(essential, tau, beta);
+    ws.Y.middleCols(cz, nz).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+    x[cz - P.c0] = beta;
+    x.segment(cz - P.c0 + 1, nz - 1).setZero();
+  }
+  // (b) Givens from the last column down to own's first one; own's L gets one
+  // super-diagonal, which the removal of its first column turns back into a
+  // lower-triangular matrix.
+  const int last = nz > 0 ? ro : ro - 1;
+  // Only the lower triangle of L is maintained elsewhere: clear the rest, the
+  // rotations below fill one super-diagonal.
+  O.L.topLeftCorner(ro, ro + 1).triangularView<Eigen::StrictlyUpper>().setZero();
+  for (int j = last; j >= 1; --j) {
+    const double a = x[off + j - 1], b = x[off + j];
+    if (b == 0.0) continue;
+    const double rho = std::hypot(a, b);
+    const double c = a / rho, s = b / rho;
+    x[off + j - 1] = rho;
+    x[off + j] = 0.0;
+    rotate(ws.Y.col(c_own + j - 1), ws.Y.col(c_own + j), c, s);
+    rotate(O.L.col(j - 1).head(ro), O.L.col(j).head(ro), c, s);
+  }
+  // The hard row takes column c_own in pre.
+  {
+    const int m = P.m();
+    P.rows.push_back(g);
+    auto W = P.W.topLeftCorner(m + 1, m + 1);
+    W.row(m).setZero();
+    W.col(m).setZero();
+    for (int j = m - 1; j >= rp; --j) W.col(j + 1) = W.col(j);
+    W.col(rp).setZero();
+    W(m, rp) = 1.0;
+    P.L.row(rp).head(rp + 1) = x.head(rp + 1);
+    P.r = rp + 1;
+  }
+  // Own loses its first column.
+  const int cols = nz > 0 ? ro : ro - 1;
+  for (int q = 0; q < cols; ++q) O.L.col(q).head(ro) = O.L.col(q + 1).head(ro);
+  O.c0 = c_own + 1;
+  if (nz == 0) {
+    // No free column was left: own's last L row has become dependent.
+    O.r = ro - 1;
+    auto xr = ws.D.row(1).head(ro - 1);
+    xr = O.L.row(ro - 1).head(ro - 1);
+    foldDependentRow(O, xr, ro - 1, O.m());
+  }
+  for (int p = 0; p < O.r; ++p) {
+    if (!addsRank(std::abs(O.L(p, p)), O.L.row(p).head(p + 1).norm(), threshold)) {
+      buildBlock(ws, own, O.c0, threshold);  // own lost rank elsewhere: refactorise it
+      return true;
+    }
+  }
+  return true;
 }
 
 void removeRow(Workspace& ws, int b, int pos, double threshold) {
@@ -148,4 +232,25 @@ void rebuildBlocks(Workspace& ws, int first, int last, double threshold) {
   }
 }
 
+}  // namespace hqp::detail
+
+namespace hqp::detail {
+double decompositionError(const Workspace& ws, int last) {
+  const int n = ws.n;
+  double err = (ws.Y.transpose() * ws.Y - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
+  Eigen::RowVectorXd coords(n);
+  for (int b = 0; b <= last; ++b) {
+    const Block& B = ws.blocks[b];
+    const int nf = n - B.c0;
+    for (int i = 0; i < B.m(); ++i) {
+      ws.rowCoordinates(B.rows[i], B.c0, coords.head(nf));
+      Eigen::RowVectorXd expect = Eigen::RowVectorXd::Zero(nf);
+      if (B.r > 0)
+        expect.head(B.r) = B.W.row(i).head(B.r) * B.L.topLeftCorner(B.r, B.r).triangularView<Eigen::Lower>();
+      err = std::max(err, (coords.head(nf) - expect).cwiseAbs().maxCoeff() / std::max(1.0, ws.rows[B.rows[i]].norm));
+    }
+    if (b > 0 && B.c0 != blockEnd(ws, b - 1)) err = std::max(err, 1.0);
+  }
+  return err;
+}
 }  // namespace hqp::detail

@@ -15,7 +15,17 @@ void buildBlock(Workspace& ws, int b, int c0, double rank_threshold);
 /// Appends global row g to block b (eq. 19 updated, not recomputed): one
 /// Householder reflection on the columns after the block if the row adds rank,
 /// else r Givens rotations folding it into L. Blocks after b become invalid.
-void appendRow(Workspace& ws, int b, int g, double rank_threshold);
+/// With require_rank, a row that would not add rank is not appended (returns false).
+bool appendRow(Workspace& ws, int b, int g, double rank_threshold, bool require_rank = false);
+
+/// Appends the hard row g to block pre while block own = pre + 1 (the last
+/// one) is kept: the row's part in own's columns and beyond is compressed into
+/// own's first column by a Householder reflection (beyond own) and Givens
+/// rotations (inside own); that column passes to pre and own's L stays lower
+/// triangular (its last row turns into an N row when own had no free column
+/// left). Falls back to rebuilding own when own loses rank elsewhere.
+/// With require_rank, a row that would not add rank is not appended (returns false).
+bool appendHardRow(Workspace& ws, int pre, int own, int g, double rank_threshold, bool require_rank = false);
 
 /// Removes the row at position pos (in block b's row order). The remaining rows
 /// live in the block's own r columns, so the block is refactorised inside them
@@ -28,4 +38,10 @@ void rebuildBlocks(Workspace& ws, int first, int last, double rank_threshold);
 /// First column after block b.
 inline int blockEnd(const Workspace& ws, int b) { return ws.blocks[b].c0 + ws.blocks[b].r; }
 
+}  // namespace hqp::detail
+
+namespace hqp::detail {
+/// Consistency of blocks 0..last with the rows they hold: the largest error of
+/// A_b Y[:, c0_b:] = [W_b,L L_b  0] over all rows, and of Y^T Y = I. For tests.
+double decompositionError(const Workspace& ws, int last);
 }  // namespace hqp::detail

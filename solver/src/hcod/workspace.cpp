@@ -35,8 +35,7 @@ bool Workspace::resize(const Problem& p) {
     const int cap = own ? std::max(1, level_rows[b / 2]) : std::max(1, std::min(n, total));
     blocks[b].rows.reserve(cap);
     blocks[b].W.resize(cap, cap);
-    const int lcap = std::min(cap, n);
-    blocks[b].L.resize(lcap, lcap);
+    blocks[b].L.resize(n, n + 1);  // one spare column for appendHardRow
   }
   const int max_block_rows = std::max({max_level_rows, std::min(n, total), 1});
   u.resize(n);
