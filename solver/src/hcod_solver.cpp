@@ -1,6 +1,7 @@
 #include "hqp/hcod_solver.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "hcod/active_search.hpp"
@@ -13,6 +14,23 @@ class HcodWorkspace : public detail::Workspace {};
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// A level c I u = t over every variable (rows in any order) is recognised so
+/// that its trivial decomposition is not computed (see Block::identity).
+void detectScaledIdentity(detail::Workspace& ws, int k, const Level& L) {
+  ws.identity_coef[k] = 0.0;
+  if (L.rows() != ws.n) return;
+  std::fill(ws.seen.begin(), ws.seen.end(), 0);
+  const detail::RowInfo* rows = ws.rows.data() + ws.level_offset[k];
+  const double c = rows[0].bound_coef;
+  for (int i = 0; i < L.rows(); ++i) {
+    const detail::RowInfo& r = rows[i];
+    if (!r.equality || r.bound_var < 0 || r.bound_coef != c || ws.seen[r.bound_var]) return;
+    ws.seen[r.bound_var] = 1;
+    ws.identity_target[k][r.bound_var] = r.lb;
+  }
+  ws.identity_coef[k] = c;
+}
 
 /// Copies bounds, recognises simple-bound rows (one non-zero) and row norms.
 /// Returns true when every row is an equality.
@@ -30,16 +48,28 @@ bool prepareRows(detail::Workspace& ws, const Problem& p) {
       equality_only = equality_only && r.equality;
       r.block = -1;
       r.side = 0;
-      int nnz = 0, var = -1;
-      for (int j = 0; j < p.n; ++j)
-        if (L.A(i, j) != 0.0) {
-          ++nnz;
-          var = j;
-        }
-      r.bound_var = nnz == 1 ? var : -1;
-      r.bound_coef = nnz == 1 ? L.A(i, var) : 0.0;
-      r.norm = nnz == 1 ? std::abs(r.bound_coef) : L.A.row(i).norm();
+      r.bound_var = -1;  // counts non-zeros below, column by column (storage order)
+      r.bound_coef = 0;
+      r.norm = 0;
     }
+    detail::RowInfo* rows = ws.rows.data() + ws.level_offset[k];
+    for (int j = 0; j < p.n; ++j) {
+      const double* col = L.A.col(j).data();
+      for (int i = 0; i < L.rows(); ++i) {
+        const double a = col[i];
+        if (a == 0.0) continue;
+        detail::RowInfo& r = rows[i];
+        r.bound_var = r.bound_coef == 0.0 ? j : -2;  // -2: more than one non-zero
+        r.bound_coef = a;
+        r.norm += a * a;
+      }
+    }
+    for (int i = 0; i < L.rows(); ++i) {
+      detail::RowInfo& r = rows[i];
+      if (r.bound_var < 0) r.bound_var = -1;
+      r.norm = std::sqrt(r.norm);
+    }
+    detectScaledIdentity(ws, k, L);
   }
   return equality_only;
 }

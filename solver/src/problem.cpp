@@ -72,8 +72,9 @@ std::optional<ValidationError> validate(const Problem& p) {
       return fail(k, -1, "ub", "has " + std::to_string(L.ub.size()) + " entries for " + std::to_string(m) + " rows");
     if (!L.row_ids.empty() && static_cast<Eigen::Index>(L.row_ids.size()) != m)
       return fail(k, -1, "row_ids", "has " + std::to_string(L.row_ids.size()) + " entries for " + std::to_string(m) + " rows");
+    const bool all_finite = L.A.allFinite();  // fast path: one vectorised pass
     for (Eigen::Index i = 0; i < m; ++i) {
-      for (Eigen::Index j = 0; j < p.n; ++j) {
+      for (Eigen::Index j = 0; !all_finite && j < p.n; ++j) {
         if (!std::isfinite(L.A(i, j))) {
           std::ostringstream os;
           os << "entry " << j << " is " << L.A(i, j) << " (must be finite)";

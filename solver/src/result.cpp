@@ -20,8 +20,10 @@ void computeSlacks(const Problem& problem, const Eigen::VectorXd& u, std::vector
   for (std::size_t k = 0; k < problem.levels.size(); ++k) {
     const Level& L = problem.levels[k];
     w[k].resize(L.rows());
+    if (L.rows() == 0) continue;
+    w[k].noalias() = L.A * u;  // one matrix-vector product, then the clamp in place
     for (int i = 0; i < L.rows(); ++i) {
-      const double v = L.A.row(i).dot(u);
+      const double v = w[k][i];
       w[k][i] = v < L.lb[i] ? v - L.lb[i] : (v > L.ub[i] ? v - L.ub[i] : 0.0);
     }
   }

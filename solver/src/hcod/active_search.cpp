@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/Cholesky>
 
@@ -166,6 +164,7 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
 }
 
 Status ActiveSearch::solveLevel(int k) {
+  current_level_ = k;
   const bool final_stage = (k == ws_.levels);
   const int pre = preBlock(k);
   const int own = final_stage ? -1 : ownBlock(k);
@@ -211,19 +210,19 @@ Status ActiveSearch::solveLevel(int k) {
         ws_.degenerate_steps = 0;
       }
       activate(blocking, side, k, pre, own);
-      if (std::getenv("HQP_DEBUG")) fprintf(stderr, "activate %d (level %d) at level %d: err %g\n", blocking, ws_.rows[blocking].level, k, decompositionError(ws_, last));
       continue;
     }
     ws_.u = ws_.ustar;
-    if (std::getenv("HQP_DEBUG")) { fprintf(stderr, "level %d full step: u.norm %.12g\n", k, ws_.u.norm()); for (int b=0;b<=last;++b) fprintf(stderr, "  block %d c0 %d r %d m %d\n", b, ws_.blocks[b].c0, ws_.blocks[b].r, ws_.blocks[b].m()); }
     bool flip = false;
     const int g = wrongSignMultiplier(own, last - (own >= 0 ? 1 : 0), flip);
-    if (g < 0) return Status::Optimal;
+    if (g < 0) {
+      if (!final_stage) levelMultipliers(k, ws_.level_lambda[k]);
+      return Status::Optimal;
+    }
     if (flip) {
       ws_.rows[g].side = static_cast<signed char>(-ws_.rows[g].side);
       continue;
     }
-    if (std::getenv("HQP_DEBUG")) fprintf(stderr, "deactivate %d (level %d, block %d, side %d) at level %d\n", g, ws_.rows[g].level, ws_.rows[g].block, ws_.rows[g].side, k);
     deactivate(g, own);
   }
 }
@@ -235,6 +234,10 @@ void ActiveSearch::computeTarget(int from, int last) {
   for (int b = from; b <= last; ++b) {
     Block& B = ws_.blocks[b];
     if (B.r == 0) continue;
+    if (B.identity) {
+      identityTarget(b);
+      continue;
+    }
     const int m = B.m(), r = B.r;
     for (int i = 0; i < m; ++i) {
       const int g = B.rows[i];
@@ -304,6 +307,22 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
   return blocking >= 0 ? best : 1.0;
 }
 
+void ActiveSearch::identityTarget(int b) {
+  // min ||c u - t||^2 over the free columns Z: y_Z = Z^T t / c (with damping
+  // mu: y_Z = (c Z^T t + mu^2 Z^T u) / (c^2 + mu^2)).
+  const Block& B = ws_.blocks[b];
+  const int level = b / 2;
+  const double c = ws_.identity_coef[level];
+  const double mu2 = opt_.damping * opt_.damping;
+  auto Z = ws_.Y.rightCols(B.r);
+  auto yt = ws_.yseg.head(B.r);
+  auto yc = ws_.sres.head(B.r);
+  yt.noalias() = Z.transpose() * ws_.identity_target[level];
+  yc.noalias() = Z.transpose() * ws_.ustar;
+  yt = (c * yt + mu2 * yc) / (c * c + mu2) - yc;
+  ws_.ustar.noalias() += Z * yt;
+}
+
 template <typename Visit>
 void ActiveSearch::backSubstitute(int last, Visit&& visit) {
   // Eq. (39) solved hierarchically on the HCOD: the L rows of block b are the
@@ -314,7 +333,16 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
     const int m = B.m(), r = B.r;
     if (m == 0) continue;
     auto lam = ws_.lam_rows.head(m);
-    if (r > 0) {
+    if (B.identity) {
+      // W = Y, L = c I: the L rows take Z Z^T g, shared out on the variables.
+      const double c = ws_.identity_coef[b / 2];
+      auto Z = ws_.Y.rightCols(r);
+      auto mu = ws_.yseg.head(r);
+      mu.noalias() = Z.transpose() * ws_.g;
+      ws_.scratch_n.noalias() = Z * mu;
+      ws_.g -= ws_.scratch_n;
+      for (int i = 0; i < m; ++i) lam[i] = ws_.scratch_n[ws_.rows[B.rows[i]].bound_var] / c;
+    } else if (r > 0) {
       auto mu = ws_.yseg.head(r);
       mu.noalias() = ws_.Y.middleCols(B.c0, r).transpose() * ws_.g;
       B.L.topLeftCorner(r, r).transpose().triangularView<Eigen::Upper>().solveInPlace(mu);
@@ -369,8 +397,13 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) 
     const double au = ws_.rowDot(g, ws_.u);
     if (violation(g, au) > ftol * (1 + std::abs(r.target()))) return;
     const double scale = mtol * std::max(1.0, r.norm);
-    if ((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))
-      consider(g, std::abs(lam) / std::max(r.norm, 1e-300), false);
+    if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) return;
+    // Lexicographic rule (IJRR 2014): the row may be released only if no
+    // level between its own and this one needs it (their multipliers on it
+    // are zero); otherwise releasing it could not move the point.
+    for (int i = r.level + 1; i < current_level_; ++i)
+      if (std::abs(ws_.level_lambda[i][g]) > scale) return;
+    consider(g, std::abs(lam) / std::max(r.norm, 1e-300), false);
   });
   return best;
 }
@@ -386,8 +419,7 @@ void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {
     Block& P = ws_.blocks[pre];
     r.block = pre;
     if (P.m() < static_cast<int>(P.rows.capacity())) {
-      if (own >= 0 && !std::getenv("HQP_REBUILD")) appendHardRow(ws_, pre, own, g, opt_.rank_threshold);
-      else if (own >= 0) { appendRow(ws_, pre, g, opt_.rank_threshold); buildBlock(ws_, own, blockEnd(ws_, pre), opt_.rank_threshold); }
+      if (own >= 0) appendHardRow(ws_, pre, own, g, opt_.rank_threshold);
       else appendRow(ws_, pre, g, opt_.rank_threshold);
     } else {
       P.rows.push_back(g);  // beyond the preallocated size: correct, may allocate

@@ -25,6 +25,7 @@ class ActiveSearch {
   /// ustar = LSE optimum of blocks from..last with the current point fixed
   /// before them and no component after them (eq. 31).
   void computeTarget(int from, int last);
+  void identityTarget(int b);  ///< computeTarget for a scaled-identity own block
   /// Largest step in [0, 1] along d keeping inactive rows of levels <= kmax feasible.
   double ratioTest(int kmax, int& blocking, signed char& side);
   /// Finds an active row whose multiplier has the wrong sign (eq. 38-39);
@@ -46,6 +47,7 @@ class ActiveSearch {
   bool use_memory_;
   int max_iterations_;
   bool bland_ = false;
+  int current_level_ = 0;
   bool has_inequalities_ = false;
 };
 

@@ -18,6 +18,12 @@ void rotate(A&& a, B&& b, double c, double s) {
   }
 }
 
+/// sqrt(a^2 + b^2); hypot only where the squares would underflow (it is slow).
+double planeNorm(double a, double b) {
+  const double rho = std::sqrt(a * a + b * b);
+  return rho > 1e-150 ? rho : std::hypot(a, b);
+}
+
 bool addsRank(double rho, double row_norm, double threshold) {
   return rho > threshold * std::max(1.0, row_norm);
 }
@@ -30,7 +36,7 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m) {
     const double b = x[p];
     if (b == 0.0) continue;
     const double a = B.L(p, p);
-    const double rho = std::hypot(a, b);
+    const double rho = planeNorm(a, b);
     const double c = a / rho, s = b / rho;
     rotate(B.L.row(p).head(p + 1), x.head(p + 1), c, s);
     rotate(B.W.col(p).head(m), B.W.col(wcol).head(m), c, s);
@@ -80,6 +86,12 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold) {
   Block& B = ws.blocks[b];
   B.c0 = c0;
   B.r = 0;
+  const bool own = (b % 2 == 1) && b < 2 * ws.levels;
+  B.identity = own && ws.identity_coef[b / 2] != 0.0 && B.m() == ws.n;
+  if (B.identity) {
+    B.r = ws.n - c0;
+    return;
+  }
   const int m = B.m();
   const int nf = ws.n - c0;
   if (m == 0) return;
@@ -129,9 +141,10 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
   const int rp = P.r;
   const int c_own = P.c0 + rp;
   const int ro = O.r;
-  if (O.m() == 0 || ro == 0) {
+  if (O.identity || O.m() == 0 || ro == 0) {
     const bool added = appendRow(ws, pre, g, threshold, require_rank);
     O.c0 = blockEnd(ws, pre);
+    if (O.identity) O.r = n - O.c0;
     return added;
   }
   const int nf = n - P.c0;
@@ -163,7 +176,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
   for (int j = last; j >= 1; --j) {
     const double a = x[off + j - 1], b = x[off + j];
     if (b == 0.0) continue;
-    const double rho = std::hypot(a, b);
+    const double rho = planeNorm(a, b);
     const double c = a / rho, s = b / rho;
     x[off + j - 1] = rho;
     x[off + j] = 0.0;
@@ -242,6 +255,10 @@ double decompositionError(const Workspace& ws, int last) {
   for (int b = 0; b <= last; ++b) {
     const Block& B = ws.blocks[b];
     const int nf = n - B.c0;
+    if (B.identity) {
+      if (B.r != nf) err = std::max(err, 1.0);
+      continue;
+    }
     for (int i = 0; i < B.m(); ++i) {
       ws.rowCoordinates(B.rows[i], B.c0, coords.head(nf));
       Eigen::RowVectorXd expect = Eigen::RowVectorXd::Zero(nf);

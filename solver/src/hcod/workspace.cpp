@@ -26,6 +26,10 @@ bool Workspace::resize(const Problem& p) {
   const int total = level_offset[L];
   rows.assign(total, RowInfo{});
 
+  identity_coef.assign(L, 0.0);
+  identity_target.resize(L);
+  for (auto& t : identity_target) t.resize(n);
+  seen.resize(n);
   Y.resize(n, n);
   blocks.assign(2 * L + 1, Block{});
   for (int b = 0; b < 2 * L + 1; ++b) {
@@ -62,6 +66,8 @@ bool Workspace::resize(const Problem& p) {
   // Row ids carry the remembered rows across a change of row counts.
   for (auto& m : memory) m.reserve(std::max(n, max_level_rows) + 1);
 
+  level_lambda.resize(L);
+  for (int k = 0; k < L; ++k) level_lambda[k].setZero(level_offset[k + 1]);
   result.u.resize(n);
   result.w.resize(L);
   result.active.resize(L);

@@ -44,6 +44,10 @@ struct RowInfo {
 struct Block {
   int c0 = 0;  ///< first column of Y owned by the block
   int r = 0;   ///< rank: number of L rows and of owned columns
+  /// Own block of a scaled-identity level (c u = t on every variable: posture,
+  /// velocity minimisation). Its COD is trivial — J Z = c Z — so it is not
+  /// stored: W = Y, L = c I, and the block owns every remaining column.
+  bool identity = false;
   std::vector<int> rows;  ///< global row indices, in the row order of W
   Eigen::MatrixXd W;      ///< capacity x capacity; top-left m x m used
   Eigen::MatrixXd L;      ///< capacity x capacity; top-left r x r used (lower triangular)
@@ -67,6 +71,12 @@ class Workspace {
   std::vector<RowInfo> rows;
   const Problem* problem = nullptr;
 
+  /// Per level: c when the level is c I u = t (all variables, equalities), else 0;
+  /// and t in variable order.
+  std::vector<double> identity_coef;
+  std::vector<Eigen::VectorXd> identity_target;
+  std::vector<char> seen;  ///< scratch for the detection
+
   // --- decomposition ---
   Eigen::MatrixXd Y;
   std::vector<Block> blocks;  ///< 2 * levels + 1
@@ -78,6 +88,10 @@ class Workspace {
   Eigen::MatrixXd D;  ///< coordinates of a block's rows while it is built
   Eigen::MatrixXd damp;  ///< r x r buffer for the damped solve
   std::vector<int> lrow_of, nrows, scratch_rows;
+
+  /// Multipliers of each level's problem at the end of its search (as Result::lambda),
+  /// used for the lexicographic release rule of lower levels.
+  std::vector<Eigen::VectorXd> level_lambda;
 
   // --- time warm start memory: pre and own rows of every level, final pre ---
   std::vector<std::vector<RememberedRow>> memory;  ///< size 2 * levels + 1
