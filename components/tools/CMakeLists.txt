@@ -10,3 +10,10 @@ target_link_libraries(hqp-topic PRIVATE hqp_dds_common)
 
 add_executable(hqp-test-pub hqp_test_pub.cpp)
 target_link_libraries(hqp-test-pub PRIVATE hqp_dds_common)
+
+# hqp-record: control topics to JSONL; hqp-target: one latched TaskTarget from the CLI.
+add_executable(hqp-record hqp_record.cpp record_sink.cpp)
+target_link_libraries(hqp-record PRIVATE hqp_dds_common)
+
+add_executable(hqp-target hqp_target.cpp)
+target_link_libraries(hqp-target PRIVATE hqp_dds_common)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hcod/active_search.hpp"
+#include "hcod/equality_fast_path.hpp"
 #include "hcod/workspace.hpp"
 
 namespace hqp {
@@ -130,7 +131,12 @@ const Result& HcodSolver::solve(const Problem& problem) {
   const bool equality_only = prepareRows(*ws_, problem);
 
   Status status;
-  {
+  if (equality_only && options_.damping == 0.0) {
+    status = detail::solveEqualityOnly(*ws_, options_);
+    ws_->iterations = 0;
+    if (options_.compute_multipliers)
+      for (int k = 0; k < ws_->levels; ++k) detail::equalityMultipliers(*ws_, k, res.lambda[k]);
+  } else {
     const bool use_memory = !equality_only && options_.time_warm_start && ws_->memory_valid;
     detail::ActiveSearch search(*ws_, options_, use_memory);
     status = search.run();

@@ -37,3 +37,40 @@ add_test(NAME dds_hqp_topic
 set_tests_properties(dds_common dds_roundtrip dds_liveliness dds_hqp_topic PROPERTIES
   ENVIRONMENT "${HQP_DDS_TEST_ENV}" LABELS dds)
 set_tests_properties(dds_roundtrip dds_liveliness dds_hqp_topic PROPERTIES TIMEOUT 120)
+
+# The control processes robot_state and collision, and the tools hqp-record / hqp-target
+# (components/robot_state, components/collision, components/tools): real processes, domains
+# 84-90, a namespace with the test's pid, stderr of each process in a log file of the test.
+if(TARGET robot_state AND TARGET collision)
+  add_library(hqp_component_test_support STATIC component_support.cpp)
+  target_include_directories(hqp_component_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(hqp_component_test_support PUBLIC hqp_dds_common hqp_dds_test_support)
+
+  add_executable(test_robot_state test_robot_state.cpp)
+  target_link_libraries(test_robot_state PRIVATE hqp_component_test_support hqp_robot_state_layout GTest::gtest_main)
+  target_compile_definitions(test_robot_state PRIVATE HQP_ROBOT_STATE_EXE="$<TARGET_FILE:robot_state>")
+  add_dependencies(test_robot_state robot_state)
+  add_test(NAME component_robot_state COMMAND test_robot_state)
+
+  add_executable(test_collision_component test_collision.cpp)
+  target_link_libraries(test_collision_component PRIVATE hqp_component_test_support hqp_robot_state_layout
+                        GTest::gtest_main)
+  target_compile_definitions(test_collision_component PRIVATE
+    HQP_COLLISION_EXE="$<TARGET_FILE:collision>"
+    HQP_COMPONENTS_CONFIG_DIR="${CMAKE_SOURCE_DIR}/components/config")
+  add_dependencies(test_collision_component collision)
+  add_test(NAME component_collision COMMAND test_collision_component)
+
+  add_test(NAME component_record_target
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_record_target.sh
+                   $<TARGET_FILE:robot_state> $<TARGET_FILE:hqp-record> $<TARGET_FILE:hqp-target>
+                   ${CMAKE_SOURCE_DIR}/components/config/robot_state_panda.json)
+
+  set_tests_properties(component_robot_state component_collision component_record_target PROPERTIES
+    ENVIRONMENT "${HQP_DDS_TEST_ENV}" LABELS "dds;components" TIMEOUT 180)
+endif()
+
+# hqp_solver (components/hqp_solver): core tests without DDS, and the process test (domains 91-93).
+if(TARGET hqp_controller)
+  add_subdirectory(hqp_solver)
+endif()

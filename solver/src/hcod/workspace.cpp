@@ -66,6 +66,14 @@ bool Workspace::resize(const Problem& p) {
   // Row ids carry the remembered rows across a change of row counts.
   for (auto& m : memory) m.reserve(std::max(n, max_level_rows) + 1);
 
+  eq_M.resize(std::max(total, 1), n);
+  eq_b.resize(std::max(total, 1));
+  eq_V.resize(n, n);
+  eq_tau.resize(n);
+  eq_T.resize(n, n);
+  eq_W1.resize(std::max(total, 1), n);
+  eq_y.resize(n);
+  eq_lrow.assign(std::max(total, 1), 0);
   level_lambda.resize(L);
   for (int k = 0; k < L; ++k) level_lambda[k].setZero(level_offset[k + 1]);
   result.u.resize(n);

@@ -93,6 +93,17 @@ class Workspace {
   /// used for the lexicographic release rule of lower levels.
   std::vector<Eigen::VectorXd> level_lambda;
 
+  // --- equality-only fast path (equality_fast_path.cpp) ---
+  /// Stacked rows, reduced in place (total x n); row-major: every operation is on rows.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> eq_M;
+  Eigen::VectorXd eq_b;   ///< stacked targets, rotated with the rows
+  Eigen::MatrixXd eq_V;   ///< Householder vectors, one per coordinate (n x n)
+  Eigen::VectorXd eq_tau;
+  Eigen::MatrixXd eq_T, eq_W1;  ///< compact-WY scratch
+  Eigen::VectorXd eq_y;
+  std::vector<int> eq_lrow;  ///< per level, the rows holding L (level offset + p)
+  int eq_rank = 0;
+
   // --- time warm start memory: pre and own rows of every level, final pre ---
   std::vector<std::vector<RememberedRow>> memory;  ///< size 2 * levels + 1
   bool memory_valid = false;

@@ -1,0 +1,89 @@
+#include "collision_config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace hqp::components {
+namespace {
+
+std::string relative_to(const std::string& file, const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
+}
+
+}  // namespace
+
+void set_level(CollisionConfig& cfg, const std::string& text) {
+  if (text.empty()) throw std::invalid_argument("empty level");
+  size_t used = 0;
+  int index = -1;
+  try {
+    index = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == text.size()) {
+    if (index < 0) throw std::invalid_argument("level index must be >= 0: " + text);
+    cfg.level = index;
+    cfg.level_name.clear();
+  } else {
+    cfg.level = -1;
+    cfg.level_name = text;
+  }
+}
+
+void load_collision_config(const std::string& path, CollisionConfig& cfg) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read config " + path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  static const std::set<std::string> known = {"urdf", "srdf", "obstacles", "free_flyer", "block_id",
+                                              "level", "d_i", "d_s", "xi", "deadline_ms",
+                                              "lease_ms", "duration_s", "comment"};
+  for (const auto& [key, value] : j.items()) {
+    if (known.count(key) == 0) throw std::runtime_error(path + ": unknown key '" + key + "'");
+  }
+  try {
+    if (j.contains("urdf")) cfg.urdf = relative_to(path, j["urdf"].get<std::string>());
+    if (j.contains("srdf")) cfg.srdf = relative_to(path, j["srdf"].get<std::string>());
+    if (j.contains("obstacles")) cfg.obstacles = relative_to(path, j["obstacles"].get<std::string>());
+    cfg.free_flyer = j.value("free_flyer", cfg.free_flyer);
+    cfg.block_id = j.value("block_id", cfg.block_id);
+    if (j.contains("level")) {
+      // Either an index (2) or the name of a level of the solver's stack ("collision").
+      set_level(cfg, j["level"].is_number_integer() ? std::to_string(j["level"].get<int>())
+                                                    : j["level"].get<std::string>());
+    }
+    cfg.damper.d_i = j.value("d_i", cfg.damper.d_i);
+    cfg.damper.d_s = j.value("d_s", cfg.damper.d_s);
+    cfg.damper.xi = j.value("xi", cfg.damper.xi);
+    cfg.deadline_ms = j.value("deadline_ms", cfg.deadline_ms);
+    cfg.lease_ms = j.value("lease_ms", cfg.lease_ms);
+    cfg.duration_s = j.value("duration_s", cfg.duration_s);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+void check_collision_config(const CollisionConfig& cfg) {
+  if (cfg.urdf.empty()) throw std::invalid_argument("no URDF (--urdf or \"urdf\" in --config)");
+  if (cfg.block_id.empty()) throw std::invalid_argument("empty block id");
+  if (cfg.level < 0 && cfg.level_name.empty()) throw std::invalid_argument("no level (--level)");
+  if (!(cfg.damper.d_s >= 0 && cfg.damper.d_s < cfg.damper.d_i)) {
+    throw std::invalid_argument("need 0 <= d_s < d_i (got d_s " + std::to_string(cfg.damper.d_s) +
+                                ", d_i " + std::to_string(cfg.damper.d_i) + ")");
+  }
+  if (!(cfg.damper.xi > 0)) throw std::invalid_argument("xi must be > 0");
+}
+
+}  // namespace hqp::components

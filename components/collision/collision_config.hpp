@@ -1,0 +1,34 @@
+// collision's settings: a JSON file (components/config/collision_*.json), then CLI flags.
+// Relative paths in the file are relative to the file's folder. docs/components.md lists the keys.
+#pragma once
+
+#include <string>
+
+#include "hqp/geometry/distance.hpp"
+
+namespace hqp::components {
+
+struct CollisionConfig {
+  std::string urdf;
+  std::string srdf;        // disabled pairs; "" = check every pair of different links
+  std::string obstacles;   // JSON file of world obstacles (geometry's loadObstacles); "" = none
+  bool free_flyer = false;
+  std::string block_id = "self_collision";
+  int level = -1;          // priority index, or -1 with level_name
+  std::string level_name;  // name of the solver's level (when level == -1)
+  geometry::DamperParams damper;  // d_i, d_s [m], xi [m/s]
+  double deadline_ms = 20.0;      // stream QoS (state reader, block writer)
+  double lease_ms = 50.0;
+  double duration_s = 0.0;        // 0: until SIGINT/SIGTERM
+};
+
+// "2" -> level 2; "collision" -> level -1, level_name "collision".
+void set_level(CollisionConfig& cfg, const std::string& text);
+
+// Reads the keys present in `path`. Throws std::runtime_error naming the file and key.
+void load_collision_config(const std::string& path, CollisionConfig& cfg);
+
+// Throws std::invalid_argument when a setting is out of range (d_s < d_i, xi > 0, ...).
+void check_collision_config(const CollisionConfig& cfg);
+
+}  // namespace hqp::components

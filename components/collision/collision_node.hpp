@@ -1,0 +1,54 @@
+// The DDS side of collision: the state reader's listener only moves the newest sample into a
+// slot and wakes a worker thread (the DDS thread never runs FCL); the worker builds the block
+// from the newest state and publishes it. States that arrive while the worker is busy replace
+// the waiting one (the solver wants the block of the latest state, not a backlog).
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include "damper_block.hpp"
+#include "hqp_dds/endpoints.hpp"
+
+namespace hqp::components {
+
+struct CollisionStats {
+  uint64_t received = 0, published = 0, superseded = 0, refused = 0;
+  double max_compute_ms = 0.0;
+};
+
+class CollisionNode : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  CollisionNode(DamperBlockBuilder& builder, dds::Writer<msg::ConstraintBlock>& writer);
+  ~CollisionNode() override;
+
+  void start();
+  void stop();  // joins the worker
+  CollisionStats stats() const;
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
+
+ private:
+  void work();
+
+  DamperBlockBuilder& builder_;
+  dds::Writer<msg::ConstraintBlock>& writer_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool has_pending_ = false, stop_ = false;
+  msg::RobotState incoming_, pending_;  // incoming_: DDS thread only
+  std::atomic<bool> stalled_{false};
+  std::thread worker_;
+  CollisionStats stats_;  // under mutex_
+};
+
+}  // namespace hqp::components

@@ -1,0 +1,28 @@
+// robot_state's real-time loop: every period, pick the velocity (latest accepted command, or
+// zero when it is older than the command timeout or asks to hold), write it to the robot,
+// read the state back and publish it. Logs only on changes of the command status.
+#pragma once
+
+#include <cstdint>
+
+#include "command_input.hpp"
+#include "hqp_dds/endpoints.hpp"
+#include "robot_interface.hpp"
+#include "robot_state_config.hpp"
+#include "state_layout.hpp"
+
+namespace hqp::components {
+
+struct LoopStats {
+  uint64_t cycles = 0;
+  uint64_t missed = 0;      // deadlines missed (timed_loop.hpp)
+  uint64_t rest_events = 0; // times the robot was brought to rest for lack of commands
+  bool robot_fault = false; // RobotInterface::read failed
+};
+
+LoopStats run_control_loop(const RobotStateConfig& cfg, const StateLayout& layout,
+                           RobotInterface& robot, const CommandInput& commands,
+                           dds::Writer<msg::RobotState>& state_writer,
+                           dds::Writer<msg::JointState>* joint_states_writer);
+
+}  // namespace hqp::components
