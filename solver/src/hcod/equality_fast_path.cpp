@@ -28,7 +28,7 @@ void blockReflectorFactor(const Eigen::Ref<const Eigen::MatrixXd>& V, const doub
     // T(0:i, i) = -tau_i T(0:i, 0:i) V(:, 0:i)^T v_i
     auto t = T.col(i).head(i);
     t.noalias() = -tau[i] * (V.leftCols(i).transpose() * V.col(i));
-    t = T.topLeftCorner(i, i).triangularView<Eigen::Upper>() * t;
+    for (int a = 0; a < i; ++a) t[a] = T.row(a).segment(a, i - a).dot(t.segment(a, i - a));  // in place, T upper
   }
 }
 
@@ -97,7 +97,10 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
       auto Bl = M.block(o + m, c0, below, nf);
       auto W1 = ws.eq_W1.topLeftCorner(below, r);
       W1.noalias() = Bl * Vk;
-      W1 = W1 * T.triangularView<Eigen::Upper>();
+      for (int j = r - 1; j >= 0; --j) {  // W1 <- W1 T in place (T upper triangular)
+        W1.col(j) *= T(j, j);
+        for (int q = 0; q < j; ++q) W1.col(j) += T(q, j) * W1.col(q);
+      }
       Bl.noalias() -= W1 * Vk.transpose();
     }
     // W of the level: fold dependent rows into the L rows (over their whole
