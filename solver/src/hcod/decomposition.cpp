@@ -1,5 +1,7 @@
 #include "decomposition.hpp"
 
+#include "block_reflector.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -44,8 +46,9 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m) {
 }
 
 /// Row-wise reduction of the block whose coordinates (m rows, nf columns
-/// relative to Y column B.c0) are in ws.D. Householders act on Y columns
-/// [c0 + r, c0 + nf). Fills B.r, B.L, B.W.
+/// relative to Y column B.c0) are in ws.D. The reflections are applied to the
+/// block's rows as they are found, and to Y's columns [c0, c0 + nf) at the end
+/// as one compact-WY block. Fills B.r, B.L, B.W.
 void factorize(Workspace& ws, Block& B, int m, int nf, double threshold) {
   auto D = ws.D.topLeftCorner(m, nf);
   int r = 0;
@@ -56,10 +59,13 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold) {
     if (r < nf && addsRank(rho, info.norm, threshold)) {
       const int len = nf - r;
       double tau = 0, beta = 0;
-      auto essential = ws.hh_essential.head(len - 1);
+      auto v = ws.hV.col(r).head(nf);
+      v.head(r).setZero();
+      v[r] = 1.0;
+      auto essential = v.segment(r + 1, len - 1);
       D.row(i).segment(r, len).makeHouseholder(essential, tau, beta);
+      ws.htau[r] = tau;
       if (i + 1 < m) D.block(i + 1, r, m - i - 1, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
-      ws.Y.middleCols(B.c0 + r, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
       B.L.row(r).head(r) = D.row(i).head(r);
       B.L(r, r) = beta;
       ws.lrow_of[r] = i;
@@ -72,6 +78,12 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold) {
     }
   }
   B.r = r;
+  if (r > 0) {
+    auto V = ws.hV.topLeftCorner(nf, r);
+    auto T = ws.hT.topLeftCorner(r, r);
+    blockReflectorFactor(V, ws.htau.data(), r, T);
+    applyBlockReflectorOnTheRight(ws.Y.middleCols(B.c0, nf), V, T, ws.hXV.topLeftCorner(ws.n, r));
+  }
   auto W = B.W.topLeftCorner(m, m);
   W.setZero();
   for (int p = 0; p < r; ++p) W(ws.lrow_of[p], p) = 1.0;

@@ -6,6 +6,8 @@
 // the end by applying the reflections to y (O(n r)).
 #include "equality_fast_path.hpp"
 
+#include "block_reflector.hpp"
+
 #include <Eigen/Householder>
 #include <algorithm>
 #include <cmath>
@@ -16,20 +18,6 @@ namespace {
 double planeNorm(double a, double b) {
   const double rho = std::sqrt(a * a + b * b);
   return rho > 1e-150 ? rho : std::hypot(a, b);
-}
-
-/// T of the compact WY form H_0 ... H_{r-1} = I - V T V^T (V unit lower
-/// trapezoidal, one reflection per column; T upper triangular).
-void blockReflectorFactor(const Eigen::Ref<const Eigen::MatrixXd>& V, const double* tau, int r,
-                          Eigen::Ref<Eigen::MatrixXd> T) {
-  for (int i = 0; i < r; ++i) {
-    T(i, i) = tau[i];
-    if (i == 0) continue;
-    // T(0:i, i) = -tau_i T(0:i, 0:i) V(:, 0:i)^T v_i
-    auto t = T.col(i).head(i);
-    t.noalias() = -tau[i] * (V.leftCols(i).transpose() * V.col(i));
-    for (int a = 0; a < i; ++a) t[a] = T.row(a).segment(a, i - a).dot(t.segment(a, i - a));  // in place, T upper
-  }
 }
 
 }  // namespace
@@ -94,14 +82,7 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
       auto Vk = V.block(c0, c0, nf, r);
       auto T = ws.eq_T.topLeftCorner(r, r);
       blockReflectorFactor(Vk, ws.eq_tau.data() + c0, r, T);
-      auto Bl = M.block(o + m, c0, below, nf);
-      auto W1 = ws.eq_W1.topLeftCorner(below, r);
-      W1.noalias() = Bl * Vk;
-      for (int j = r - 1; j >= 0; --j) {  // W1 <- W1 T in place (T upper triangular)
-        W1.col(j) *= T(j, j);
-        for (int q = 0; q < j; ++q) W1.col(j) += T(q, j) * W1.col(q);
-      }
-      Bl.noalias() -= W1 * Vk.transpose();
+      applyBlockReflectorOnTheRight(M.block(o + m, c0, below, nf), Vk, T, ws.eq_W1.topLeftCorner(below, r));
     }
     // W of the level: fold dependent rows into the L rows (over their whole
     // length, the target included), so that they end as the level's residual.

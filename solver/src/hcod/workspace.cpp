@@ -55,6 +55,10 @@ bool Workspace::resize(const Problem& p) {
   lam_rows.resize(max_block_rows);
   D.resize(max_block_rows + 1, n);
   damp.resize(n, n);
+  hV.resize(n, n);
+  hT.resize(n, n);
+  hXV.resize(n, n);
+  htau.resize(n);
   lrow_of.resize(n + 1);
   nrows.reserve(max_block_rows + 1);
   scratch_rows.reserve(total + 1);

@@ -87,6 +87,8 @@ class Workspace {
   Eigen::VectorXd res, sres, lam_rows;
   Eigen::MatrixXd D;  ///< coordinates of a block's rows while it is built
   Eigen::MatrixXd damp;  ///< r x r buffer for the damped solve
+  Eigen::MatrixXd hV, hT, hXV;  ///< reflections of a block being factorised (compact WY)
+  Eigen::VectorXd htau;
   std::vector<int> lrow_of, nrows, scratch_rows;
 
   /// Multipliers of each level's problem at the end of its search (as Result::lambda),
