@@ -58,6 +58,7 @@ Status ActiveSearch::run() {
   for (RowInfo& r : ws_.rows) r.block = -1;
   ws_.iterations = 0;
   ws_.degenerate_steps = 0;
+  std::fill(ws_.level_lambda_valid.begin(), ws_.level_lambda_valid.end(), 0);
   for (int k = 0; k < ws_.levels; ++k) {
     const Status s = solveLevel(k);
     if (s != Status::Optimal) return s;
@@ -216,7 +217,7 @@ Status ActiveSearch::solveLevel(int k) {
     bool flip = false;
     const int g = wrongSignMultiplier(own, last - (own >= 0 ? 1 : 0), flip);
     if (g < 0) {
-      if (!final_stage) levelMultipliers(k, ws_.level_lambda[k]);
+      if (!final_stage) ws_.level_lambda_valid[k] = 0;  // computed when a lower level needs it
       return Status::Optimal;
     }
     if (flip) {
@@ -389,6 +390,8 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) 
   } else {
     ws_.g = -ws_.u;  // minimum-norm stage: objective 1/2 ||u||^2
   }
+  ws_.scratch_rows.clear();
+  ws_.scratch_values.clear();
   backSubstitute(last_hard_block, [&](int g, double lam) {
     const RowInfo& r = ws_.rows[g];
     if (r.equality) return;
@@ -398,13 +401,27 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) 
     if (violation(g, au) > ftol * (1 + std::abs(r.target()))) return;
     const double scale = mtol * std::max(1.0, r.norm);
     if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) return;
-    // Lexicographic rule (IJRR 2014): the row may be released only if no
-    // level between its own and this one needs it (their multipliers on it
-    // are zero); otherwise releasing it could not move the point.
-    for (int i = r.level + 1; i < current_level_; ++i)
-      if (std::abs(ws_.level_lambda[i][g]) > scale) return;
-    consider(g, std::abs(lam) / std::max(r.norm, 1e-300), false);
+    ws_.scratch_rows.push_back(g);
+    ws_.scratch_values.push_back(std::abs(lam) / std::max(r.norm, 1e-300));
   });
+  // Lexicographic rule (IJRR 2014): a hard row may be released only if no
+  // level between its own and this one needs it (their multipliers on it are
+  // zero); otherwise releasing it could not move the point. Those levels'
+  // multipliers are computed here, once per level, when first needed.
+  for (std::size_t c = 0; c < ws_.scratch_rows.size(); ++c) {
+    const int g = ws_.scratch_rows[c];
+    const RowInfo& r = ws_.rows[g];
+    const double scale = mtol * std::max(1.0, r.norm);
+    bool needed = false;
+    for (int i = r.level + 1; i < current_level_ && !needed; ++i) {
+      if (!ws_.level_lambda_valid[i]) {
+        levelMultipliers(i, ws_.level_lambda[i]);
+        ws_.level_lambda_valid[i] = 1;
+      }
+      needed = std::abs(ws_.level_lambda[i][g]) > scale;
+    }
+    if (!needed) consider(g, ws_.scratch_values[c], false);
+  }
   return best;
 }
 

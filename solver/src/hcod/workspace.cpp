@@ -78,6 +78,8 @@ bool Workspace::resize(const Problem& p) {
   eq_W1.resize(std::max(total, 1), n);
   eq_y.resize(n);
   eq_lrow.assign(std::max(total, 1), 0);
+  level_lambda_valid.assign(L, 0);
+  scratch_values.reserve(total + 1);
   level_lambda.resize(L);
   for (int k = 0; k < L; ++k) level_lambda[k].setZero(level_offset[k + 1]);
   result.u.resize(n);

@@ -94,6 +94,8 @@ class Workspace {
   /// Multipliers of each level's problem at the end of its search (as Result::lambda),
   /// used for the lexicographic release rule of lower levels.
   std::vector<Eigen::VectorXd> level_lambda;
+  std::vector<char> level_lambda_valid;
+  std::vector<double> scratch_values;
 
   // --- equality-only fast path (equality_fast_path.cpp) ---
   /// Stacked rows, reduced in place (total x n); row-major: every operation is on rows.
