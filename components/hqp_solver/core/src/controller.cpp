@@ -1,0 +1,197 @@
+#include "hqp_controller/controller.hpp"
+
+#include <stdexcept>
+
+#include "hqp/geometry/kinematics.hpp"
+
+namespace hqp::controller {
+
+Controller::Controller(StackConfig config) : config_(std::move(config)), solver_(config_.solver) {
+  try {
+    model_ = std::make_unique<geometry::Model>(geometry::loadModel(config_.urdf, {config_.free_flyer, "root_joint"}));
+  } catch (const std::exception& e) {
+    throw ConfigError(config_.file + ": field 'robot.urdf': " + e.what());
+  }
+  if (!config_.srdf.empty()) {
+    try {
+      srdf_ = geometry::loadSrdf(config_.srdf);
+    } catch (const std::exception& e) {
+      throw ConfigError(config_.file + ": field 'robot.srdf': " + e.what());
+    }
+  }
+  data_ = std::make_unique<geometry::Data>(*model_);
+  q_ = model_->neutralConfiguration();
+
+  problem_.name = config_.file;
+  problem_.n = model_->nv;
+  for (size_t k = 0; k < config_.levels.size(); ++k) {
+    const LevelConfig& lc = config_.levels[k];
+    problem_.levels.emplace_back(lc.name, model_->nv);
+    segments_.emplace_back();
+    for (const TaskConfig& tc : lc.tasks) {
+      Segment seg;
+      if (tc.type == TaskType::kExternal) {
+        seg.slot = static_cast<int>(slots_.size());
+        slots_.push_back({tc.block_id, tc.name, static_cast<int>(k), tc.required, tc.deadline_s, tc.max_rows});
+      } else {
+        tasks_.push_back(makeTask(tc, *model_, config_.srdf.empty() ? nullptr : &srdf_, config_.file, lc.name));
+        seg.task = tasks_.back().get();
+        for (int r = 0; r < seg.task->rows(); ++r) seg.ids.push_back(rowId(tc.name, seg.task->rowLabel(r)));
+        needs_com_ = needs_com_ || tc.type == TaskType::kCom;
+      }
+      segments_.back().push_back(std::move(seg));
+    }
+  }
+  std::vector<std::string> names;
+  for (const geometry::Joint& j : model_->joints)
+    if (j.type != geometry::JointType::kFreeFlyer) names.push_back(j.name);
+  setWireJointOrder(names);
+}
+
+Controller::~Controller() = default;
+
+void Controller::setWireJointOrder(const std::vector<std::string>& names) {
+  std::vector<int> to_model, to_q;
+  if (model_->free_flyer)
+    for (int i = 0; i < 6; ++i) to_model.push_back(model_->joints[0].idx_v + i);
+  std::vector<bool> seen(model_->joints.size(), false);
+  for (const std::string& n : names) {
+    auto it = model_->joint_index.find(n);
+    if (it == model_->joint_index.end()) throw std::invalid_argument("unknown joint '" + n + "' in the state");
+    const geometry::Joint& j = model_->joints[static_cast<size_t>(it->second)];
+    if (j.type == geometry::JointType::kFreeFlyer) throw std::invalid_argument("'" + n + "' is the free-flyer");
+    if (seen[static_cast<size_t>(it->second)]) throw std::invalid_argument("joint '" + n + "' twice in the state");
+    seen[static_cast<size_t>(it->second)] = true;
+    to_model.push_back(j.idx_v);
+    to_q.push_back(j.idx_q);
+  }
+  for (size_t i = 0; i < model_->joints.size(); ++i)
+    if (!seen[i] && model_->joints[i].type != geometry::JointType::kFreeFlyer)
+      throw std::invalid_argument("joint '" + model_->joints[i].name + "' missing from the state");
+  wire_names_ = names;
+  wire_to_model_ = std::move(to_model);
+  wire_joint_to_idx_q_ = std::move(to_q);
+}
+
+void Controller::configurationFromWire(const double p[3], const double quat[4], const std::vector<double>& joints,
+                                       Eigen::VectorXd& q) const {
+  if (joints.size() != wire_joint_to_idx_q_.size())
+    throw std::invalid_argument("state has " + std::to_string(joints.size()) + " positions for " +
+                                std::to_string(wire_joint_to_idx_q_.size()) + " joints");
+  q.resize(model_->nq);  // no-op once sized
+  if (model_->free_flyer) {
+    const int o = model_->joints[0].idx_q;
+    Eigen::Vector4d c(quat[0], quat[1], quat[2], quat[3]);
+    c /= c.norm();  // forwardKinematics takes the quaternion as given
+    for (int i = 0; i < 3; ++i) q[o + i] = p[i];
+    for (int i = 0; i < 4; ++i) q[o + 3 + i] = c[i];
+  }
+  for (size_t i = 0; i < joints.size(); ++i) q[wire_joint_to_idx_q_[i]] = joints[i];
+}
+
+void Controller::velocityToWire(const Eigen::VectorXd& u, std::vector<double>& joint_velocities,
+                                double base_twist[6]) const {
+  const size_t base = model_->free_flyer ? 6 : 0;
+  joint_velocities.resize(wire_to_model_.size() - base);
+  for (size_t c = 0; c < base; ++c) base_twist[c] = u[wire_to_model_[c]];
+  for (size_t c = base; c < wire_to_model_.size(); ++c) joint_velocities[c - base] = u[wire_to_model_[c]];
+}
+
+void Controller::setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (q.size() != model_->nq) throw std::invalid_argument("configuration of size " + std::to_string(q.size()));
+  q_ = q;
+}
+
+const Problem& Controller::assemble(const ExternalInput& input) {
+  geometry::forwardKinematics(*model_, *data_, q_);
+  if (needs_com_) geometry::centerOfMassJacobian(*model_, *data_);
+  const TaskContext ctx{*model_, *data_, q_};
+  if (!initial_captured_) {
+    for (auto& t : tasks_) t->captureInitial(ctx);
+    initial_captured_ = true;
+  }
+  const int n = model_->nv;
+  for (size_t k = 0; k < segments_.size(); ++k) {
+    Level& L = problem_.levels[k];
+    int rows = 0;
+    for (const Segment& s : segments_[k]) {
+      if (s.task != nullptr) rows += s.task->rows();
+      else if (input.slots.at(static_cast<size_t>(s.slot)) != nullptr) rows += input.slots[static_cast<size_t>(s.slot)]->rows;
+    }
+    for (const auto& [level, block] : input.extras)
+      if (level == static_cast<int>(k)) rows += block->rows;
+    if (L.rows() != rows) {  // the only allocation of a cycle: a block's row count changed
+      L.A.resize(rows, n);
+      L.lb.resize(rows);
+      L.ub.resize(rows);
+      L.row_ids.resize(static_cast<size_t>(rows));
+    }
+    int offset = 0;
+    for (const Segment& s : segments_[k]) {
+      if (s.task != nullptr) {
+        const int m = s.task->rows();
+        s.task->compute(ctx, L.A.middleRows(offset, m), L.lb.segment(offset, m), L.ub.segment(offset, m));
+        for (int r = 0; r < m; ++r) L.row_ids[static_cast<size_t>(offset + r)] = s.ids[static_cast<size_t>(r)];
+        offset += m;
+      } else if (const ExternalBlock* b = input.slots[static_cast<size_t>(s.slot)]) {
+        copyBlock(*b, L, offset);
+        offset += b->rows;
+      }
+    }
+    for (const auto& [level, block] : input.extras) {
+      if (level != static_cast<int>(k)) continue;
+      copyBlock(*block, L, offset);
+      offset += block->rows;
+    }
+  }
+  return problem_;
+}
+
+void Controller::copyBlock(const ExternalBlock& b, Level& L, int offset) {
+  // Precondition: checkBlock(b, nv) passed (the tracker checks every block on arrival).
+  const size_t cols = static_cast<size_t>(b.cols);
+  for (int r = 0; r < b.rows; ++r) {
+    const int row = offset + r;
+    const double* src = b.J.data() + static_cast<size_t>(r) * cols;
+    for (size_t c = 0; c < cols; ++c) L.A(row, wire_to_model_[c]) = src[c];
+    L.lb[row] = b.lb[static_cast<size_t>(r)];
+    L.ub[row] = b.ub[static_cast<size_t>(r)];
+    L.row_ids[static_cast<size_t>(row)] =
+        b.row_names.empty() ? rowId(b.id, r) : rowId(b.id, b.row_names[static_cast<size_t>(r)]);
+  }
+}
+
+const Result& Controller::solve() {
+  result_ = &solver_.solve(problem_);
+  return *result_;
+}
+
+Task* Controller::task(const std::string& name) {
+  for (auto& t : tasks_)
+    if (t->name() == name) return t.get();
+  return nullptr;
+}
+
+int Controller::levelOfTask(const std::string& name) const {
+  for (size_t k = 0; k < config_.levels.size(); ++k)
+    for (const TaskConfig& t : config_.levels[k].tasks)
+      if (t.name == name) return static_cast<int>(k);
+  return -1;
+}
+
+void Controller::setTarget(const std::string& name, const TargetUpdate& target) {
+  Task* t = task(name);
+  if (t == nullptr) throw std::invalid_argument("no built-in task '" + name + "' in the stack");
+  t->setTarget(target);
+}
+
+std::vector<std::string> Controller::rowLabels(int level) const {
+  std::vector<std::string> out;
+  for (const Segment& s : segments_.at(static_cast<size_t>(level))) {
+    if (s.task == nullptr) continue;
+    for (int r = 0; r < s.task->rows(); ++r) out.push_back(s.task->name() + ":" + s.task->rowLabel(r));
+  }
+  return out;
+}
+
+}  // namespace hqp::controller

@@ -1,0 +1,87 @@
+// Stack file parsing and model checks: errors name the file, level, task and field.
+#include <gtest/gtest.h>
+
+#include "hqp_controller/controller.hpp"
+#include "talos_fixture.hpp"
+
+namespace {
+
+using hqp::controller::ConfigError;
+using hqp::controller::Controller;
+using hqp::controller::parseStackConfig;
+using hqp::test::talosConfig;
+
+// The message of the ConfigError thrown by f (fails the test when none is thrown).
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError";
+  return "";
+}
+
+TEST(StackConfig, ParsesTheTalosStackFile) {
+  const auto cfg = hqp::controller::loadStackConfig(HQP_TALOS_STACK_FILE);
+  ASSERT_EQ(cfg.levels.size(), 6u);
+  EXPECT_EQ(cfg.levels[0].tasks[0].type, hqp::controller::TaskType::kJointLimits);
+  EXPECT_EQ(cfg.levels[1].tasks.size(), 2u);
+  EXPECT_EQ(cfg.levels[3].tasks[0].type, hqp::controller::TaskType::kExternal);
+  EXPECT_TRUE(cfg.levels[3].tasks[0].required);
+  EXPECT_EQ(cfg.levelIndex("right_hand"), 4);
+  Controller c(cfg);  // every frame and joint exists in the model
+  EXPECT_EQ(c.nv(), 38);
+  ASSERT_EQ(c.externals().size(), 1u);
+  EXPECT_EQ(c.externals()[0].level, 3);
+}
+
+TEST(StackConfig, MissingFieldNamesFileLevelTaskField) {
+  const std::string e = errorOf([] {
+    talosConfig(R"([{"name": "reach", "tasks": [{"name": "hand", "type": "position", "gain": 1}]}])");
+  });
+  EXPECT_NE(e.find("test_stack.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("level 'reach'"), std::string::npos) << e;
+  EXPECT_NE(e.find("task 'hand'"), std::string::npos) << e;
+  EXPECT_NE(e.find("field 'frame'"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+}
+
+TEST(StackConfig, UnknownFrameNamesTheFrame) {
+  const auto cfg = talosConfig(R"([{"name": "reach", "tasks": [{"name": "hand", "type": "position", "frame": "no_such_link"}]}])");
+  const std::string e = errorOf([&] { Controller c(cfg); });
+  EXPECT_NE(e.find("level 'reach' task 'hand' field 'frame'"), std::string::npos) << e;
+  EXPECT_NE(e.find("no_such_link"), std::string::npos) << e;
+}
+
+TEST(StackConfig, UnknownJointNamesTheJoint) {
+  const auto cfg = talosConfig(
+      R"([{"name": "rest", "tasks": [{"name": "post", "type": "posture", "joints": ["arm_left_1_joint", "elbow_99"]}]}])");
+  const std::string e = errorOf([&] { Controller c(cfg); });
+  EXPECT_NE(e.find("level 'rest' task 'post' field 'joints'"), std::string::npos) << e;
+  EXPECT_NE(e.find("elbow_99"), std::string::npos) << e;
+}
+
+TEST(StackConfig, OtherErrors) {
+  // unknown type, unknown field (typo), bad axis, duplicate names, no levels, bad JSON
+  EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "t", "type": "teleport"}]}])"); })
+                .find("field 'type': unknown task type 'teleport'"), std::string::npos);
+  EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "t", "type": "com", "gian": 1}]}])"); })
+                .find("field 'gian': not a field of a com task"), std::string::npos);
+  EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "t", "type": "com", "axes": ["rx"]}]}])"); })
+                .find("unknown axis 'rx'"), std::string::npos);
+  EXPECT_NE(errorOf([] {
+              talosConfig(R"([{"name": "a", "tasks": [{"name": "t", "type": "com"}]},
+                              {"name": "b", "tasks": [{"name": "t", "type": "com"}]}])");
+            }).find("level 'b' task 't' field 'name': two tasks"), std::string::npos);
+  EXPECT_NE(errorOf([] { talosConfig("[]"); }).find("field 'levels'"), std::string::npos);
+  EXPECT_NE(errorOf([] { parseStackConfig("{", "broken.json"); }).find("broken.json: not valid JSON"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "t", "type": "joint_limits", "k": 2}]}])"); })
+                .find("field 'k': must be in (0, 1]"), std::string::npos);
+  EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "c", "type": "external"}]}])", R"("timing": {"mode": "fast"},)"); })
+                .find("field 'timing.mode'"), std::string::npos);
+}
+
+}  // namespace
