@@ -109,7 +109,6 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
   const int own = last == pre ? -1 : last;
   const int kmax = std::min(k, ws_.levels - 1);
   const auto t0 = Clock::now();
-  int added = 0;
   for (const RememberedRow& m : ws_.memory[pre]) {
     if (m.level >= std::min(k, ws_.levels)) continue;
     const int g = findRow(m.level, m.id);
@@ -117,12 +116,12 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
     if (P.m() >= static_cast<int>(P.rows.capacity())) break;
     RowInfo& r = ws_.rows[g];
     if ((m.side < 0 && r.lb == -kInf) || (m.side > 0 && r.ub == kInf)) continue;
-    if (!appendRow(ws_, pre, g, opt_.rank_threshold, /*require_rank=*/true)) continue;
     r.side = m.side;
     r.block = pre;
-    ++added;
+    P.rows.push_back(g);
   }
-  if (added == 0) {
+  if (P.m() > 0) buildBlock(ws_, pre, pre == 0 ? 0 : blockEnd(ws_, pre - 1), opt_.rank_threshold, /*drop_dependent=*/true);
+  if (P.m() == 0) {
     ws_.t_warm += usSince(t0);
     return false;
   }
@@ -157,8 +156,7 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
     ws_.u = ws_.ustar;
   } else {
     for (int g : P.rows) ws_.rows[g].block = -1;
-    P.rows.clear();
-    rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
+    P.rows.clear();  // the caller rebuilds the blocks
   }
   ws_.t_warm += usSince(t0);
   return accepted;
@@ -185,12 +183,13 @@ Status ActiveSearch::solveLevel(int k) {
   }
   if (!final_stage) initialOwnRows(k);
 
-  {
+  // With a time warm start the guessed hard rows are placed first, so that
+  // the own block is factorised once.
+  if (!(use_memory_ && !ws_.memory[pre].empty() && tryHardGuess(k, pre, last))) {
     const auto t0 = Clock::now();
     rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
     ws_.t_decomposition += usSince(t0);
   }
-  if (use_memory_) tryHardGuess(k, pre, last);
 
   const double dir_eps = 1e-13;
   for (;;) {

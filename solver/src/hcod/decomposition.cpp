@@ -49,7 +49,7 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m) {
 /// relative to Y column B.c0) are in ws.D. The reflections are applied to the
 /// block's rows as they are found, and to Y's columns [c0, c0 + nf) at the end
 /// as one compact-WY block. Fills B.r, B.L, B.W.
-void factorize(Workspace& ws, Block& B, int m, int nf, double threshold) {
+void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool drop_dependent = false) {
   auto D = ws.D.topLeftCorner(m, nf);
   int r = 0;
   ws.nrows.clear();
@@ -84,6 +84,14 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold) {
     blockReflectorFactor(V, ws.htau.data(), r, T);
     applyBlockReflectorOnTheRight(ws.Y.middleCols(B.c0, nf), V, T, ws.hXV.topLeftCorner(ws.n, r));
   }
+  if (drop_dependent && !ws.nrows.empty()) {
+    // Keep the L rows only (lrow_of is increasing, so the copy is in place).
+    for (int q : ws.nrows) ws.rows[B.rows[q]].block = -1;
+    for (int p = 0; p < r; ++p) B.rows[p] = B.rows[ws.lrow_of[p]];
+    B.rows.resize(r);
+    B.W.topLeftCorner(r, r).setIdentity();
+    return;
+  }
   auto W = B.W.topLeftCorner(m, m);
   W.setZero();
   for (int p = 0; p < r; ++p) W(ws.lrow_of[p], p) = 1.0;
@@ -94,7 +102,7 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold) {
 
 }  // namespace
 
-void buildBlock(Workspace& ws, int b, int c0, double threshold) {
+void buildBlock(Workspace& ws, int b, int c0, double threshold, bool drop_dependent) {
   Block& B = ws.blocks[b];
   B.c0 = c0;
   B.r = 0;
@@ -107,8 +115,16 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold) {
   const int m = B.m();
   const int nf = ws.n - c0;
   if (m == 0) return;
-  for (int i = 0; i < m; ++i) ws.rowCoordinates(B.rows[i], c0, ws.D.row(i).head(nf));
-  factorize(ws, B, m, nf, threshold);
+  // Rows that are a whole slice of one level's dense rows: one matrix product.
+  const RowInfo& first = ws.rows[B.rows[0]];
+  bool slice = first.bound_var < 0;
+  for (int i = 1; slice && i < m; ++i)
+    slice = B.rows[i] == B.rows[0] + i && ws.rows[B.rows[i]].level == first.level && ws.rows[B.rows[i]].bound_var < 0;
+  if (slice && m > 1)
+    ws.D.topLeftCorner(m, nf).noalias() = ws.problem->levels[first.level].A.middleRows(first.row, m) * ws.Y.rightCols(nf);
+  else
+    for (int i = 0; i < m; ++i) ws.rowCoordinates(B.rows[i], c0, ws.D.row(i).head(nf));
+  factorize(ws, B, m, nf, threshold, drop_dependent);
 }
 
 bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank) {

@@ -10,7 +10,9 @@ namespace hqp::detail {
 /// reflections applied on the right of Y (eq. 19), rows whose remaining part
 /// is below the rank threshold become N rows and are folded into L by Givens
 /// rotations on the left (W_b).
-void buildBlock(Workspace& ws, int b, int c0, double rank_threshold);
+/// With drop_dependent, rows that add no rank are taken out of the block
+/// (their RowInfo::block is reset) instead of becoming N rows.
+void buildBlock(Workspace& ws, int b, int c0, double rank_threshold, bool drop_dependent = false);
 
 /// Appends global row g to block b (eq. 19 updated, not recomputed): one
 /// Householder reflection on the columns after the block if the row adds rank,
