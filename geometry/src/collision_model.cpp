@@ -151,12 +151,17 @@ CollisionModel loadCollisionModel(const Model& model, const std::string& urdf_pa
                                                   [&](const CollisionBody& b) { return b.geometry == hit->second; });
         body.shape = twin.shape;
         body.geometry = twin.geometry;
+        body.hull_graph = twin.hull_graph;
         body.hull_vertices = twin.hull_vertices;
+        body.exact_hull_vertices = twin.exact_hull_vertices;
+        body.hull_inflation = twin.hull_inflation;
         body.p_GS = twin.p_GS;
         body.bounding_radius = twin.bounding_radius;
+        body.X_GB = twin.X_GB;
+        body.box_half = twin.box_half;
       } else {
         try {
-          makeGeometry(e.shape, body);
+          makeGeometry(e.shape, body, options.hull_tolerance);
         } catch (const std::exception& ex) {
           throw std::runtime_error("link '" + link->name + "': " + ex.what());
         }

@@ -1,17 +1,118 @@
-// Broad phase (bounding spheres), FCL narrow phase (GJK/EPA, libccd) and distance Jacobians.
+// Broad phase (bounding spheres, then oriented boxes), narrow phase (FCL's libccd GJK/EPA with our
+// support functions) and distance Jacobians.
 #include "hqp/geometry/distance.hpp"
 
+#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "analytic_distance.hpp"
 #include "hqp/geometry/kinematics.hpp"
 
 namespace hqp::geometry {
+namespace {
+
+/// Separating-axis test of two oriented boxes (Gottschalk et al., OBBTree), with a margin: true
+/// when along one of the 15 axes the projections are more than `margin` apart, which implies
+/// that the boxes (and what they contain) are more than `margin` apart.
+bool boxesFartherThan(const Eigen::Matrix3d& A, const Eigen::Vector3d& pa, const Eigen::Vector3d& a,
+                      const Eigen::Matrix3d& B, const Eigen::Vector3d& pb, const Eigen::Vector3d& b, double margin) {
+  const Eigen::Matrix3d R = A.transpose() * B;  // B's axes in A
+  const Eigen::Vector3d t = A.transpose() * (pb - pa);
+  const Eigen::Matrix3d Ra = R.cwiseAbs();
+  for (int i = 0; i < 3; ++i)  // A's face normals
+    if (std::abs(t[i]) - a[i] - Ra.row(i).dot(b) > margin) return true;
+  for (int j = 0; j < 3; ++j)  // B's face normals
+    if (std::abs(t.dot(R.col(j))) - b[j] - Ra.col(j).dot(a) > margin) return true;
+  for (int i = 0; i < 3; ++i) {  // edge-edge axes A_i x B_j (length sqrt(1 - R_ij^2))
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double len2 = 1.0 - R(i, j) * R(i, j);
+      if (len2 < 1e-12) continue;  // parallel axes: covered by the face normals
+      const double dist = std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j));
+      const double ra = a[i1] * Ra(i2, j) + a[i2] * Ra(i1, j);
+      const double rb = b[j1] * Ra(i, j2) + b[j2] * Ra(i, j1);
+      if (dist - ra - rb > margin * std::sqrt(len2)) return true;
+    }
+  }
+  return false;
+}
+
+/// One shape placed in W, as libccd sees it through its support function.
+struct SupportShape {
+  const CollisionBody* body;
+  Eigen::Matrix3d R;  // R_WG
+  Eigen::Vector3d p;  // p_WG
+  int* seed;          // warm start of the hull walk
+};
+
+/// Extreme vertex of a hull along d (in G): steepest ascent on the vertex graph. On a convex
+/// polytope a vertex with no strictly better neighbour is a global maximum.
+int extremeVertex(const HullGraph& g, const Eigen::Vector3d& d, int start) {
+  int v = start;
+  double best = d.dot(g.vertices[v]);
+  for (bool moved = true; moved;) {
+    moved = false;
+    const int end = g.offsets[v + 1];
+    int next = v;
+    for (int k = g.offsets[v]; k < end; ++k) {
+      const int n = g.neighbors[k];
+      const double value = d.dot(g.vertices[n]);
+      if (value > best) best = value, next = n, moved = true;
+    }
+    v = next;
+  }
+  return v;
+}
+
+/// libccd support function (same conventions as FCL's supportBox/Cyl/Cap/Sphere/Convex).
+void support(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* out) {
+  const SupportShape& s = *static_cast<const SupportShape*>(obj);
+  const Eigen::Vector3d d = s.R.transpose() * Eigen::Vector3d(dir_W->v[0], dir_W->v[1], dir_W->v[2]);
+  const ShapeSpec& shape = s.body->shape;
+  Eigen::Vector3d x;
+  switch (shape.type) {
+    case ShapeType::kConvex: {
+      const HullGraph& g = *s.body->hull_graph;
+      *s.seed = extremeVertex(g, d, *s.seed);
+      x = g.vertices[*s.seed];
+      break;
+    }
+    case ShapeType::kBox:  // always a corner (faces' interior points make EPA degenerate)
+      x = Eigen::Vector3d(d.x() >= 0 ? 0.5 : -0.5, d.y() >= 0 ? 0.5 : -0.5, d.z() >= 0 ? 0.5 : -0.5)
+              .cwiseProduct(shape.box_size);
+      break;
+    case ShapeType::kSphere: {
+      const double n = d.norm();
+      x = n > 0 ? Eigen::Vector3d(shape.radius / n * d) : Eigen::Vector3d(shape.radius, 0, 0);
+      break;
+    }
+    case ShapeType::kCylinder: {
+      const double r = std::hypot(d.x(), d.y()), h = 0.5 * shape.length;
+      const double z = d.z() > 0 ? h : (d.z() < 0 ? -h : 0.0);
+      x = r > 1e-16 ? Eigen::Vector3d(shape.radius / r * d.x(), shape.radius / r * d.y(), z) : Eigen::Vector3d(0, 0, z);
+      break;
+    }
+    case ShapeType::kCapsule: {
+      const double n = d.norm();
+      x = (n > 0 ? Eigen::Vector3d(shape.radius / n * d) : Eigen::Vector3d::Zero()) +
+          Eigen::Vector3d(0, 0, d.z() > 0 ? 0.5 * shape.length : -0.5 * shape.length);
+      break;
+    }
+  }
+  const Eigen::Vector3d w = s.R * x + s.p;
+  out->v[0] = w.x(), out->v[1] = w.y(), out->v[2] = w.z();
+}
+
+}  // namespace
 
 CollisionData::CollisionData(const Model& model, const CollisionModel& collision)
     : X_WG(collision.bodies.size(), Eigen::Isometry3d::Identity()),
       p_WS(collision.bodies.size(), Eigen::Vector3d::Zero()),
+      R_WB(collision.bodies.size(), Eigen::Matrix3d::Identity()),
+      p_WB(collision.bodies.size(), Eigen::Vector3d::Zero()),
       distances(collision.pairs.size()),
+      support_seed(collision.bodies.size(), 0),
       J_tmp(Eigen::Matrix3Xd::Zero(3, model.nv)) {
   for (auto& d : distances) d.J_d = Eigen::RowVectorXd::Zero(model.nv);
   request.enable_nearest_points = true;
@@ -26,6 +127,8 @@ void updateGeometryPlacements(const Data& data, const CollisionModel& collision,
     const CollisionBody& b = collision.bodies[i];
     cdata.X_WG[i] = b.joint >= 0 ? data.X_WJ[b.joint] * b.X_JG : b.X_JG;
     cdata.p_WS[i] = cdata.X_WG[i] * b.p_GS;
+    cdata.R_WB[i].noalias() = cdata.X_WG[i].linear() * b.X_GB.linear();
+    cdata.p_WB[i] = cdata.X_WG[i] * b.X_GB.translation();
   }
 }
 
@@ -43,13 +146,21 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
     out.distance = detail::capsuleDistance(cdata.X_WG[i1], b1.shape.radius, h1, cdata.X_WG[i2], b2.shape.radius,
                                            h2, out.p_W1, out.p_W2, out.n_W);
   } else {
-    cdata.result.clear();
-    const double d = fcl::distance(b1.geometry.get(), fcl::Transform3d(cdata.X_WG[i1].matrix()),
-                                   b2.geometry.get(), fcl::Transform3d(cdata.X_WG[i2].matrix()),
-                                   cdata.request, cdata.result);
+    double d = 0.0;
+    if (cdata.use_fcl_distance) {
+      cdata.result.clear();
+      d = fcl::distance(b1.geometry.get(), fcl::Transform3d(cdata.X_WG[i1].matrix()), b2.geometry.get(),
+                        fcl::Transform3d(cdata.X_WG[i2].matrix()), cdata.request, cdata.result);
+      out.p_W1 = cdata.result.nearest_points[0];
+      out.p_W2 = cdata.result.nearest_points[1];
+    } else {
+      SupportShape s1{&b1, cdata.X_WG[i1].linear(), cdata.X_WG[i1].translation(), &cdata.support_seed[i1]};
+      SupportShape s2{&b2, cdata.X_WG[i2].linear(), cdata.X_WG[i2].translation(), &cdata.support_seed[i2]};
+      // FCL's GJKSolver_libccd defaults: 1000 iterations; tolerance as fcl::distance would use.
+      fcl::detail::GJKSignedDistance<double>(&s1, &support, &s2, &support, 1000, cdata.request.distance_tolerance,
+                                             &d, &out.p_W1, &out.p_W2);
+    }
     out.distance = d;
-    out.p_W1 = cdata.result.nearest_points[0];
-    out.p_W2 = cdata.result.nearest_points[1];
     const Eigen::Vector3d diff = out.p_W1 - out.p_W2;
     if (std::abs(d) > 1e-9 && diff.norm() > 1e-12) {
       out.n_W = (diff / d).normalized();  // from 2 to 1, both apart (d > 0) and in penetration (d < 0)
@@ -63,6 +174,17 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
   out.J_d.noalias() = out.n_W.transpose() * cdata.J_tmp;
 }
 
+bool passesBroadPhase(const CollisionModel& collision, const CollisionData& cdata, int pair, double margin) {
+  const int i1 = collision.pairs[pair].first, i2 = collision.pairs[pair].second;
+  const CollisionBody& b1 = collision.bodies[i1];
+  const CollisionBody& b2 = collision.bodies[i2];
+  // Bounding spheres farther apart than the margin.
+  const double gap = (cdata.p_WS[i1] - cdata.p_WS[i2]).norm() - b1.bounding_radius - b2.bounding_radius;
+  if (gap > margin) return false;
+  return !boxesFartherThan(cdata.R_WB[i1], cdata.p_WB[i1], b1.box_half, cdata.R_WB[i2], cdata.p_WB[i2],
+                           b2.box_half, margin);
+}
+
 int computeDistances(const Model& model, const Data& data, const CollisionModel& collision,
                      CollisionData& cdata, const DistanceOptions& options) {
   updateGeometryPlacements(data, collision, cdata);
@@ -70,12 +192,7 @@ int computeDistances(const Model& model, const Data& data, const CollisionModel&
   cdata.num_narrow_phase = 0;
   const int np = static_cast<int>(collision.pairs.size());
   for (int k = 0; k < np; ++k) {
-    const int i1 = collision.pairs[k].first, i2 = collision.pairs[k].second;
-    const CollisionBody& b1 = collision.bodies[i1];
-    const CollisionBody& b2 = collision.bodies[i2];
-    // Broad phase: skip when the bounding spheres are farther apart than the margin.
-    const double gap = (cdata.p_WS[i1] - cdata.p_WS[i2]).norm() - b1.bounding_radius - b2.bounding_radius;
-    if (gap > options.margin) continue;
+    if (!passesBroadPhase(collision, cdata, k, options.margin)) continue;
     ++cdata.num_narrow_phase;
     PairDistance& out = cdata.distances[cdata.num_active];
     computePairDistance(model, data, collision, cdata, k, out);

@@ -21,13 +21,14 @@ namespace {
 const char* kUsage =
     "usage: hqp-model --urdf FILE [--srdf FILE] [--free-flyer] [--q VALUES|STATE]\n"
     "                 [--frames A,B,..] [--pairs all|LINK1:LINK2,..] [--margin M] [--obstacles FILE]\n"
-    "                 [--package-dir DIR] [--json]\n"
+    "                 [--package-dir DIR] [--hull-tolerance MM] [--json]\n"
     "  Without --q: prints the model summary (joints, limits, frames, collision bodies, pairs).\n"
     "  --q: comma-separated nq values (free-flyer first: x y z qx qy qz qw), or the name of an\n"
     "       SRDF group_state (e.g. half_sitting), or 'neutral'. Then prints, for that configuration,\n"
     "       the placements and 6 x nv world-aligned Jacobians of --frames, the CoM and its Jacobian,\n"
     "       and the distances (with witness points, normal and 1 x nv Jacobian) of the enabled pairs\n"
     "       within --margin (default 0.05 m; --pairs all: every enabled pair, or the named ones).\n"
+    "  --hull-tolerance: mesh hull simplification, mm (default 2; 0: exact convex hulls).\n"
     "  --json: JSON output (otherwise text).\n";
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
     else if (a == "--margin") margin = std::stod(value());
     else if (a == "--obstacles") obstacles = value();
     else if (a == "--package-dir") copt.package_dirs.push_back(value());
+    else if (a == "--hull-tolerance") copt.hull_tolerance = 1e-3 * std::stod(value());
     else if (a == "--json") as_json = true;
     else { std::cerr << "hqp-model: unknown option '" << a << "'\n" << kUsage; return 2; }
   }
@@ -119,7 +121,8 @@ int main(int argc, char** argv) {
                                  {"joint", f.joint < 0 ? std::string("world") : m.joints[f.joint].name}});
       for (const CollisionBody& b : c.bodies)
         out["collision_bodies"].push_back({{"name", b.name}, {"link", b.link}, {"shape", shapeName(b.shape.type)},
-                                           {"hull_vertices", b.hull_vertices}, {"mesh", b.shape.mesh_file}});
+                                           {"hull_vertices", b.hull_vertices}, {"exact_hull_vertices", b.exact_hull_vertices},
+                                           {"hull_inflation", b.hull_inflation}, {"mesh", b.shape.mesh_file}});
       out["pairs_total"] = total_pairs;
       out["pairs_enabled"] = c.pairs.size();
       for (const CollisionPair& p : c.pairs)
@@ -131,9 +134,13 @@ int main(int argc, char** argv) {
         std::printf("  %-32s %-10s q[%d] v[%d]  [%g, %g]  |v| <= %g\n", j.name.c_str(), typeName(j.type), j.idx_q,
                     j.idx_v, j.q_min, j.q_max, j.v_max);
       std::printf("frames: %zu\ncollision bodies (%zu):\n", m.frames.size(), c.bodies.size());
-      for (const CollisionBody& b : c.bodies)
-        std::printf("  %-36s %-8s %s\n", b.name.c_str(), shapeName(b.shape.type),
-                    b.hull_vertices ? (std::to_string(b.hull_vertices) + " hull vertices").c_str() : "");
+      for (const CollisionBody& b : c.bodies) {
+        char hull[96] = "";
+        if (b.hull_vertices)
+          std::snprintf(hull, sizeof hull, "%d hull vertices (exact hull %d, inflated <= %.2f mm)", b.hull_vertices,
+                        b.exact_hull_vertices, b.hull_inflation * 1e3);
+        std::printf("  %-36s %-8s %s\n", b.name.c_str(), shapeName(b.shape.type), hull);
+      }
       std::printf("pairs: %zu enabled of %d\n", c.pairs.size(), total_pairs);
       return 0;
     }

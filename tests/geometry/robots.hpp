@@ -16,6 +16,14 @@ struct RobotFiles {
 inline std::string robotsDir() { return HQP_ROBOTS_DIR; }
 inline std::string dataDir() { return HQP_GEOMETRY_TEST_DATA; }
 
+/// Folder of iCub (only shipped in ../shared/robots, not copied to geometry/robots): the robots
+/// folder if it has iCub, else ../shared/robots. Empty when neither has it.
+inline std::string icubDir() {
+  for (const std::string& dir : {robotsDir() + "/icub", std::string(HQP_SHARED_ROBOTS_DIR) + "/icub"})
+    if (std::filesystem::exists(dir + "/icub.urdf")) return dir;
+  return "";
+}
+
 /// Every shipped robot whose files exist (all four with ../shared/robots).
 inline std::vector<RobotFiles> shippedRobots() {
   const std::string r = robotsDir() + "/";

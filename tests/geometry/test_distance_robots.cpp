@@ -57,3 +57,120 @@ TEST(DistanceRobots, JacobiansMatchFiniteDifferences) {
   EXPECT_GT(checked, 20);
   EXPECT_GT(penetrating, 0);
 }
+
+namespace {
+struct Loaded {
+  Model m;
+  CollisionModel c;
+};
+Loaded loadRobot(const test::RobotFiles& files, double hull_tolerance) {
+  ModelOptions o;
+  o.free_flyer = files.free_flyer;
+  Loaded r{loadModel(files.urdf, o), {}};
+  CollisionOptions co;
+  co.hull_tolerance = hull_tolerance;
+  r.c = loadCollisionModel(r.m, files.urdf, co);
+  removeDisabledPairs(r.c, loadSrdf(files.srdf));
+  return r;
+}
+}  // namespace
+
+// The broad phase (bounding spheres, then oriented boxes) never drops a pair within the margin:
+// the active set equals the brute-force one (every pair through the narrow phase).
+TEST(DistanceRobots, BroadPhaseKeepsEveryPairWithinTheMargin) {
+  for (const auto& files : test::shippedRobots()) {
+    const Loaded r = loadRobot(files, kDefaultHullTolerance);
+    Data d(r.m);
+    CollisionData cd(r.m, r.c);
+    PairDistance out;
+    out.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+    for (double margin : {0.0, 0.02, 0.05, 0.2}) {
+      DistanceOptions opt;
+      opt.margin = margin;
+      int rejected = 0;
+      for (unsigned seed = 1; seed <= 6; ++seed) {
+        forwardKinematics(r.m, d, randomConfiguration(r.m, 300 + seed));
+        const int n = computeDistances(r.m, d, r.c, cd, opt);
+        std::vector<int> active;
+        for (int k = 0; k < n; ++k) active.push_back(cd.distances[k].pair);
+        std::vector<int> brute;
+        for (int p = 0; p < static_cast<int>(r.c.pairs.size()); ++p) {
+          computePairDistance(r.m, d, r.c, cd, p, out);
+          if (out.distance <= margin) brute.push_back(p);
+          rejected += !passesBroadPhase(r.c, cd, p, margin);
+        }
+        EXPECT_EQ(active, brute) << files.name << " margin " << margin << " seed " << seed;
+      }
+      if (margin <= 0.05) {
+        EXPECT_GT(rejected, 0) << files.name;
+      }
+    }
+  }
+}
+
+// Our GJK/EPA entry (FCL's libccd routine with hill-climbing support functions) gives FCL's
+// fcl::distance() result.
+TEST(DistanceRobots, NarrowPhaseMatchesFclDistance) {
+  int checked = 0, penetrating = 0;
+  for (const auto& files : test::shippedRobots()) {
+    const Loaded r = loadRobot(files, kDefaultHullTolerance);
+    Data d(r.m);
+    CollisionData ours(r.m, r.c), fcl_cd(r.m, r.c);
+    fcl_cd.use_fcl_distance = true;
+    PairDistance a, b;
+    a.J_d = b.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      forwardKinematics(r.m, d, randomConfiguration(r.m, 400 + seed));
+      updateGeometryPlacements(d, r.c, ours);
+      updateGeometryPlacements(d, r.c, fcl_cd);
+      for (int p = 0; p < static_cast<int>(r.c.pairs.size()); ++p) {
+        if (!passesBroadPhase(r.c, ours, p, 0.05)) continue;
+        computePairDistance(r.m, d, r.c, ours, p, a);
+        computePairDistance(r.m, d, r.c, fcl_cd, p, b);
+        const auto& pair = r.c.pairs[p];
+        const std::string where = files.name + " " + r.c.bodies[pair.first].name + " - " + r.c.bodies[pair.second].name;
+        EXPECT_NEAR(a.distance, b.distance, 1e-6) << where;
+        if (std::abs(a.distance - b.distance) < 1e-6 && a.distance > 1e-4) {  // unique witnesses when apart
+          EXPECT_LT((a.p_W1 - a.p_W2).norm() - a.distance, 1e-6) << where;
+        }
+        penetrating += a.distance < 0;
+        ++checked;
+      }
+    }
+  }
+  std::cout << "checked " << checked << " pairs, " << penetrating << " penetrating\n";
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(penetrating, 0);
+}
+
+// Simplified hulls contain the exact ones: their distance is never larger, and smaller by at
+// most the two inflations (TALOS, all pairs past the broad phase).
+TEST(DistanceRobots, SimplifiedHullsUnderestimateByAtMostTheInflation) {
+  const auto robots = test::shippedRobots();
+  const Loaded exact = loadRobot(robots[0], 0.0), simple = loadRobot(robots[0], kDefaultHullTolerance);
+  ASSERT_EQ(exact.c.pairs.size(), simple.c.pairs.size());
+  Data d(exact.m);
+  CollisionData ce(exact.m, exact.c), cs(simple.m, simple.c);
+  PairDistance a, b;
+  a.J_d = b.J_d = Eigen::RowVectorXd::Zero(exact.m.nv);
+  int checked = 0;
+  double worst = 0.0;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    forwardKinematics(exact.m, d, randomConfiguration(exact.m, 500 + seed));
+    updateGeometryPlacements(d, exact.c, ce);
+    updateGeometryPlacements(d, simple.c, cs);
+    for (int p = 0; p < static_cast<int>(exact.c.pairs.size()); ++p) {
+      if (!passesBroadPhase(exact.c, ce, p, 0.05)) continue;
+      computePairDistance(exact.m, d, exact.c, ce, p, a);
+      computePairDistance(simple.m, d, simple.c, cs, p, b);
+      const auto& pair = simple.c.pairs[p];
+      const double bound = simple.c.bodies[pair.first].hull_inflation + simple.c.bodies[pair.second].hull_inflation;
+      EXPECT_LE(b.distance, a.distance + 1e-7) << p;
+      EXPECT_LE(a.distance - b.distance, bound + 1e-7) << p;
+      worst = std::max(worst, a.distance - b.distance);
+      ++checked;
+    }
+  }
+  std::cout << "checked " << checked << " pairs, largest underestimate " << worst * 1e3 << " mm\n";
+  EXPECT_GT(checked, 50);
+}

@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "hqp/geometry/distance.hpp"
 #include "hqp/geometry/kinematics.hpp"
+#include "hqp/geometry/srdf.hpp"
 #include "robots.hpp"
 
 namespace {
@@ -41,4 +43,26 @@ TEST(NoAllocation, KinematicsLoop) {
   EXPECT_EQ(g_allocations.load() - before, 0);
   std::vector<int> probe(3);  // the counter works
   EXPECT_GT(g_allocations.load() - before, 0);
+}
+
+// The self-collision pass calls no operator new while no pair penetrates: TALOS at half_sitting.
+// (Counts operator new only; libccd's EPA, run only for penetrating pairs, mallocs its polytope.
+// Through fcl::distance, Convex::findExtremeVertex allocated a vector at every support call.)
+TEST(NoAllocation, SelfCollisionPassWithoutPenetration) {
+  const std::string dir = test::robotsDir() + "/talos/";
+  const Model m = loadModel(dir + "talos_reduced.urdf", {true});
+  CollisionModel c = loadCollisionModel(m, dir + "talos_reduced.urdf");
+  const Srdf srdf = loadSrdf(dir + "talos.srdf");
+  removeDisabledPairs(c, srdf);
+  Data d(m);
+  CollisionData cd(m, c);
+  forwardKinematics(m, d, groupStateConfiguration(m, srdf, "half_sitting"));
+  DistanceOptions opt;
+  opt.margin = 0.05;
+  const int n = computeDistances(m, d, c, cd, opt);
+  ASSERT_GT(n, 0);
+  for (int k = 0; k < n; ++k) ASSERT_GT(cd.distances[k].distance, 0.0);
+  const long before = g_allocations.load();
+  for (int it = 0; it < 20; ++it) computeDistances(m, d, c, cd, opt);
+  EXPECT_EQ(g_allocations.load() - before, 0);
 }

@@ -80,10 +80,49 @@ TEST(Meshes, MirroredHullIsValidAndContainsAllVertices) {
       for (const auto& v : mesh.vertices) worst = std::max(worst, u.dot(v - hull.vertices[t[0]]));
       EXPECT_LT(worst, 1e-9 * std::max(1.0, extent)) << b.name << ": a vertex outside a hull face (winding)";
     }
-    EXPECT_EQ(b.hull_vertices, static_cast<int>(hull.vertices.size()));
+    EXPECT_EQ(b.exact_hull_vertices, static_cast<int>(hull.vertices.size()));
+    // The simplified hull given to FCL contains the exact one (every mesh vertex is inside all
+    // its faces), has fewer vertices, and reaches at most hull_inflation beyond it.
+    ASSERT_TRUE(b.hull_graph);
+    const ConvexHull simple = computeConvexHull(b.hull_graph->vertices);
+    EXPECT_LE(b.hull_vertices, b.exact_hull_vertices) << b.name;
+    for (const auto& t : simple.triangles) {
+      const auto& V = simple.vertices;
+      const Eigen::Vector3d u = (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]).normalized();
+      double worst = -1e9;
+      for (const auto& v : mesh.vertices) worst = std::max(worst, u.dot(v - V[t[0]]));
+      EXPECT_LT(worst, 1e-9 * std::max(1.0, extent)) << b.name << ": the simplified hull cuts the mesh";
+    }
+    double reach = 0.0;
+    for (const auto& v : simple.vertices) reach = std::max(reach, distanceToHull(hull, v));
+    EXPECT_NEAR(reach, b.hull_inflation, 1e-9) << b.name;
+    EXPECT_LE(b.hull_inflation, 1.5 * kDefaultHullTolerance) << b.name;
     ++checked;
   }
   EXPECT_EQ(checked, 47);
+}
+
+TEST(Meshes, SimplifiedHullOfASphere) {
+  // 2000 points on a sphere of radius 0.1: the containing polytope stays within 1.5x the
+  // tolerance of the exact hull, with far fewer vertices; tolerance 0 keeps the hull.
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 2000; ++i) p.push_back(0.1 * Eigen::Vector3d::Random().normalized());
+  const ConvexHull exact = computeConvexHull(p);
+  for (double tol : {0.002, 0.005}) {  // (1 mm would need more than the 256-plane cap)
+    double inflation = -1.0;
+    const ConvexHull s = simplifyConvexHull(exact, tol, 256, &inflation);
+    EXPECT_LT(s.vertices.size(), exact.vertices.size() / 4) << tol;
+    EXPECT_GT(inflation, 0.0);
+    EXPECT_LE(inflation, 1.5 * tol);
+    for (const auto& v : s.vertices) EXPECT_LE(v.norm(), 0.1 + inflation + 1e-12);
+    for (const auto& t : s.triangles) {  // every input point inside every face
+      const Eigen::Vector3d u = (s.vertices[t[1]] - s.vertices[t[0]]).cross(s.vertices[t[2]] - s.vertices[t[0]]).normalized();
+      for (const auto& x : p) ASSERT_LT(u.dot(x - s.vertices[t[0]]), 1e-12);
+    }
+  }
+  double inflation = -1.0;
+  EXPECT_EQ(simplifyConvexHull(exact, 0.0, 256, &inflation).vertices.size(), exact.vertices.size());
+  EXPECT_EQ(inflation, 0.0);
 }
 
 TEST(Meshes, CubeHull) {
@@ -104,8 +143,11 @@ TEST(Meshes, CubeHull) {
 }
 
 TEST(Meshes, IcubColladaIsZUp) {
-  const std::string dir = test::robotsDir() + "/icub/";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "iCub is only in ../shared/robots";
+  // iCub is only in ../shared/robots (CI has it): a missing copy is a failure, not a skip.
+  const std::string found = test::icubDir();
+  ASSERT_FALSE(found.empty()) << "iCub not found in " << test::robotsDir() << "/icub nor " << HQP_SHARED_ROBOTS_DIR
+                              << "/icub";
+  const std::string dir = found + "/";
   const Model m = loadModel(dir + "icub.urdf", {true});
   const CollisionModel c = loadCollisionModel(m, dir + "icub.urdf");
   const CollisionBody& thigh = c.bodies[c.bodyId("l_upper_leg")];

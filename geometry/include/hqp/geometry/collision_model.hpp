@@ -4,8 +4,10 @@
 //
 // Meshes become convex hulls (fcl::Convex), never BVH models: FCL's mesh BVH returns no
 // penetration depth (distance 0 in contact), while GJK/EPA on convex shapes gives the signed
-// distance that the velocity damper needs through contact. See geometry/README.md for the
-// measured speed and accuracy.
+// distance that the velocity damper needs through contact. The hulls are simplified to a
+// containing polytope (CollisionOptions::hull_tolerance, default 2 mm; the measured inflation is
+// in CollisionBody::hull_inflation).
+// See geometry/README.md for the measured speed and accuracy.
 
 #include <fcl/geometry/collision_geometry.h>
 
@@ -30,6 +32,13 @@ struct ShapeSpec {
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();     ///< mesh scale, may be negative (mirror)
 };
 
+/// Vertices and vertex adjacency of a convex hull, for hill-climbing support queries in GJK.
+struct HullGraph {
+  std::vector<Eigen::Vector3d> vertices;  ///< in G
+  std::vector<int> offsets;               ///< neighbours of v: neighbors[offsets[v] .. offsets[v + 1])
+  std::vector<int> neighbors;
+};
+
 /// One collision geometry G rigidly attached to a joint's body (or to the world).
 struct CollisionBody {
   std::string name;          ///< "<link>" or "<link>_<k>" (k-th geometry of the link); obstacle name
@@ -39,9 +48,14 @@ struct CollisionBody {
   Eigen::Isometry3d X_JG = Eigen::Isometry3d::Identity();  ///< G in the joint frame (W if joint -1)
   ShapeSpec shape;
   std::shared_ptr<const fcl::CollisionGeometryd> geometry;
-  int hull_vertices = 0;     ///< convex hull size (kConvex)
+  std::shared_ptr<const HullGraph> hull_graph;  ///< kConvex: the vertices of `geometry` and their edges
+  int hull_vertices = 0;        ///< vertices of the convex shape given to FCL (kConvex)
+  int exact_hull_vertices = 0;  ///< vertices of the mesh's exact convex hull (kConvex)
+  double hull_inflation = 0.0;  ///< how far (metres) the simplified hull reaches beyond the exact one
   Eigen::Vector3d p_GS = Eigen::Vector3d::Zero();  ///< bounding sphere centre in G (broad phase)
   double bounding_radius = 0.0;                    ///< bounding sphere radius, metres
+  Eigen::Isometry3d X_GB = Eigen::Isometry3d::Identity();  ///< oriented bounding box B in G
+  Eigen::Vector3d box_half = Eigen::Vector3d::Zero();      ///< its half sides, metres
   bool obstacle = false;
 };
 
@@ -60,12 +74,18 @@ struct CollisionModel {
   std::vector<std::string> collisionLinks() const;
 };
 
+/// Default CollisionOptions::hull_tolerance: 2 mm.
+inline constexpr double kDefaultHullTolerance = 0.002;
+
 struct CollisionOptions {
   /// Directories searched for `package://NAME/rest`: DIR/NAME/rest is tried, then DIR/rest.
   std::vector<std::string> package_dirs;
   /// Replace a cylinder (radius r, length L) with two spheres of radius r at its end-cap centres
   /// by one capsule, the pattern of panda_collision.urdf.
   bool merge_capsules = true;
+  /// Mesh hulls are simplified to a containing polytope with at most about this much
+  /// inflation (metres; see simplifyConvexHull and geometry/README.md). 0: exact hulls.
+  double hull_tolerance = kDefaultHullTolerance;
 };
 
 /// Builds the robot's collision bodies from the URDF's <collision> elements (visuals ignored)
@@ -75,10 +95,12 @@ struct CollisionOptions {
 CollisionModel loadCollisionModel(const Model& model, const std::string& urdf_path,
                                   const CollisionOptions& options = {});
 
-/// Builds the FCL geometry (and bounding sphere) of a shape into body.
-void makeGeometry(const ShapeSpec& shape, CollisionBody& body);
+/// Builds the FCL geometry (and bounding sphere and box) of a shape into body. A mesh becomes
+/// its convex hull, simplified with `hull_tolerance` (see CollisionOptions).
+void makeGeometry(const ShapeSpec& shape, CollisionBody& body, double hull_tolerance = kDefaultHullTolerance);
 
-/// Adds an obstacle fixed in the world at X_WO and pairs it with every robot body.
+/// Adds an obstacle fixed in the world at X_WO and pairs it with every robot body (mesh hulls
+/// simplified with kDefaultHullTolerance).
 /// Returns its body index. Create CollisionData after adding obstacles.
 int addObstacle(CollisionModel& collision, const std::string& name, const ShapeSpec& shape,
                 const Eigen::Isometry3d& X_WO);

@@ -30,11 +30,19 @@ struct CollisionData {
 
   std::vector<Eigen::Isometry3d> X_WG;      ///< geometry poses (after computeDistances)
   std::vector<Eigen::Vector3d> p_WS;        ///< bounding sphere centres
+  std::vector<Eigen::Matrix3d> R_WB;        ///< bounding box orientations
+  std::vector<Eigen::Vector3d> p_WB;        ///< bounding box centres
   std::vector<PairDistance> distances;      ///< first num_active entries are valid
   int num_active = 0;                       ///< pairs with d <= margin
   int num_narrow_phase = 0;                 ///< pairs that passed the broad phase
+  std::vector<int> support_seed;            ///< per body: last extreme hull vertex (warm start)
   Eigen::Matrix3Xd J_tmp;                   ///< scratch, 3 x nv
-  fcl::DistanceRequestd request;
+  /// Narrow phase: false (default) runs FCL's libccd GJK/EPA (fcl::detail::GJKSignedDistance,
+  /// the routine behind fcl::distance with GST_LIBCCD and signed distance) with our own support
+  /// functions: hill climbing on the hull's vertex graph from the last extreme vertex, without
+  /// allocation. true calls fcl::distance() with `request` (for comparison).
+  bool use_fcl_distance = false;
+  fcl::DistanceRequestd request;            ///< its distance_tolerance is also used when false
   fcl::DistanceResultd result;
 };
 
@@ -44,8 +52,9 @@ struct DistanceOptions {
 
 /// For every pair of collision.pairs with signed distance <= options.margin, fills
 /// cdata.distances[0 .. num_active) (distance, witness points, normal, J_d). Far pairs are
-/// rejected by a bounding-sphere test before FCL runs. Precondition: forwardKinematics(q).
-/// Returns num_active. Does not allocate.
+/// rejected before FCL runs by passesBroadPhase(). Precondition: forwardKinematics(q).
+/// Returns num_active. Does not allocate while no pair penetrates (test_no_allocation); libccd's
+/// EPA, run for penetrating pairs, mallocs its polytope (and use_fcl_distance allocates).
 int computeDistances(const Model& model, const Data& data, const CollisionModel& collision,
                      CollisionData& cdata, const DistanceOptions& options = {});
 
@@ -54,6 +63,12 @@ int computeDistances(const Model& model, const Data& data, const CollisionModel&
 /// updateGeometryPlacements() first at the same configuration.
 void computePairDistance(const Model& model, const Data& data, const CollisionModel& collision,
                          CollisionData& cdata, int pair, PairDistance& out);
+
+/// Broad-phase test of one pair at the placements in cdata (after updateGeometryPlacements):
+/// false only when the pair is certainly farther apart than `margin`: its bounding spheres, or
+/// its oriented bounding boxes (separating-axis test, 15 axes: a gap along an axis is a lower
+/// bound of the distance), are more than `margin` apart.
+bool passesBroadPhase(const CollisionModel& collision, const CollisionData& cdata, int pair, double margin);
 
 /// Updates cdata.X_WG and the bounding-sphere centres from the joint placements in data.
 void updateGeometryPlacements(const Data& data, const CollisionModel& collision, CollisionData& cdata);
