@@ -14,6 +14,10 @@ option(HQP_NATIVE "Compile with -march=native (whole build)" ON)
 if(HQP_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Eigen puts temporaries (GEMM packing buffers) on the stack below this size and
+# on the heap above: 1 MiB keeps solves of 200 variables allocation-free. One
+# value for the whole build (it changes inline Eigen code).
+add_compile_definitions(EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 add_compile_options(-Wall -Wextra -Wno-maybe-uninitialized)  # GCC 12 false positives inside Eigen AVX-512 code
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
