@@ -148,7 +148,7 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
     if (P.m() >= static_cast<int>(P.rows.capacity())) break;
     const bool ok = own >= 0 ? appendHardRow(ws_, pre, own, blocking, opt_.rank_threshold, true)
                              : appendRow(ws_, pre, blocking, opt_.rank_threshold, true);
-    if (!ok) break;
+    if (!ok) break;  // the guessed rows imply a violation of a dependent row: drop the guess
     r.side = side;
     r.block = pre;
   }
@@ -248,12 +248,14 @@ void ActiveSearch::computeTarget(int from, int last) {
     const bool soft = (b % 2 == 1) && b < 2 * ws_.levels;
     if (soft && opt_.damping > 0) {
       // min ||L dy - s||^2 + mu^2 ||dy||^2  ->  (L^T L + mu^2 I) dy = L^T s
+      // (only L's lower triangle is maintained: use triangular views on both sides)
       auto Lr = B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
       auto M = ws_.damp.topLeftCorner(r, r);
-      M.noalias() = B.L.topLeftCorner(r, r).transpose() * Lr;
+      M.setZero();
+      M.noalias() += Lr.transpose() * B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>().toDenseMatrix();
       M.diagonal().array() += opt_.damping * opt_.damping;
       auto rhs = ws_.yseg.head(r);
-      rhs.noalias() = B.L.topLeftCorner(r, r).transpose() * s;
+      rhs.noalias() = Lr.transpose() * s;
       Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(M);
       llt.solveInPlace(rhs);
       s = rhs;

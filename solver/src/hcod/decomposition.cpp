@@ -45,6 +45,40 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m) {
   }
 }
 
+/// Folds all the dependent rows (ws.nrows, their entries 0..r-1 in ws.D) into
+/// L at once: for each column p, from the last, one Householder reflection from
+/// the left on [L row p; the dependent rows] zeroes their entries in column p.
+/// Same result as foldDependentRow row by row, but on contiguous columns.
+void foldDependentRows(Workspace& ws, Block& B, int m) {
+  const int r = B.r;
+  const int nn = static_cast<int>(ws.nrows.size());
+  auto X = ws.hX.topLeftCorner(nn + 1, r);  // row 0: the L row being reduced
+  for (int q = 0; q < nn; ++q) X.row(q + 1) = ws.D.row(ws.nrows[q]).head(r);
+  auto v = ws.hh_essential.head(nn + 1);
+  auto tmp = ws.scratch_n.head(r);
+  auto wtmp = ws.res.head(m);
+  for (int p = r - 1; p >= 0; --p) {
+    if (X.col(p).tail(nn).squaredNorm() == 0.0) continue;
+    X.row(0).head(p + 1) = B.L.row(p).head(p + 1);
+    double tau = 0, beta = 0;
+    auto essential = v.tail(nn);
+    X.col(p).makeHouseholder(essential, tau, beta);
+    v[0] = 1.0;
+    // [L_p; X] <- H [L_p; X] on columns 0..p-1; column p becomes (beta, 0, ...).
+    if (p > 0) {
+      tmp.head(p).noalias() = X.leftCols(p).transpose() * v;
+      X.leftCols(p).noalias() -= (tau * v) * tmp.head(p).transpose();
+    }
+    X(0, p) = beta;
+    X.col(p).tail(nn).setZero();
+    B.L.row(p).head(p + 1) = X.row(0).head(p + 1);
+    // A = W H: the same reflection on W's columns (p, r..r+nn-1).
+    wtmp.noalias() = B.W.col(p).head(m) + B.W.block(0, r, m, nn) * essential;
+    B.W.col(p).head(m) -= tau * wtmp;
+    B.W.block(0, r, m, nn).noalias() -= (tau * wtmp) * essential.transpose();
+  }
+}
+
 /// Row-wise reduction of the block whose coordinates (m rows, nf columns
 /// relative to Y column B.c0) are in ws.D. The reflections are applied to the
 /// block's rows as they are found, and to Y's columns [c0, c0 + nf) at the end
@@ -95,9 +129,13 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
   auto W = B.W.topLeftCorner(m, m);
   W.setZero();
   for (int p = 0; p < r; ++p) W(ws.lrow_of[p], p) = 1.0;
-  for (int q = 0; q < static_cast<int>(ws.nrows.size()); ++q) W(ws.nrows[q], r + q) = 1.0;
-  for (int q = 0; q < static_cast<int>(ws.nrows.size()); ++q)
-    foldDependentRow(B, D.row(ws.nrows[q]).head(r), r + q, m);
+  const int nn = static_cast<int>(ws.nrows.size());
+  for (int q = 0; q < nn; ++q) W(ws.nrows[q], r + q) = 1.0;
+  if (nn < 3 || r == 0) {
+    for (int q = 0; q < nn; ++q) foldDependentRow(B, D.row(ws.nrows[q]).head(r), r + q, m);
+    return;
+  }
+  foldDependentRows(ws, B, m);
 }
 
 }  // namespace

@@ -48,7 +48,7 @@ bool Workspace::resize(const Problem& p) {
   g.resize(n);
   yseg.resize(n);
   scratch_n.resize(n);
-  hh_essential.resize(n);
+  hh_essential.resize(std::max(n, max_block_rows) + 2);
   hh_work.resize(std::max(n, max_block_rows) + 1);
   res.resize(max_block_rows);
   sres.resize(n);
@@ -58,6 +58,7 @@ bool Workspace::resize(const Problem& p) {
   hV.resize(n, n);
   hT.resize(n, n);
   hXV.resize(n, n);
+  hX.resize(max_block_rows + 2, n);
   htau.resize(n);
   lrow_of.resize(n + 1);
   nrows.reserve(max_block_rows + 1);

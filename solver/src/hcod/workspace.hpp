@@ -87,7 +87,7 @@ class Workspace {
   Eigen::VectorXd res, sres, lam_rows;
   Eigen::MatrixXd D;  ///< coordinates of a block's rows while it is built
   Eigen::MatrixXd damp;  ///< r x r buffer for the damped solve
-  Eigen::MatrixXd hV, hT, hXV;  ///< reflections of a block being factorised (compact WY)
+  Eigen::MatrixXd hV, hT, hXV, hX;  ///< reflections of a block being factorised (compact WY)
   Eigen::VectorXd htau;
   std::vector<int> lrow_of, nrows, scratch_rows;
 
