@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # README command 1: install what is missing, build, and run the main demo.
-# For now the demo is hqp-solve on the humanoid trajectory example with a
-# readable summary; it becomes the TALOS graph demo (launch_scripts/talos_demo.sh)
-# when that exists.
+# The demo is the TALOS graph (launch_scripts/talos_demo.sh, docs/deployment.md);
+# without it (not executable), hqp-solve on the humanoid trajectory example.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/launch_scripts/install_deps.sh"

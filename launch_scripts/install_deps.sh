@@ -13,6 +13,9 @@ PACKAGES=(
   libfcl-dev libccd-dev libassimp-dev libtinyxml2-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   iproute2 procps python3
+  gnuplot-nox                 # docs/figures: launch_scripts/paper_plots.sh
+  tshark                      # RTPS dissector: inspection test and docs/deployment.md
+  cyclonedds-dev cyclonedds-tools  # an independent DDS participant (idlc, libddsc) for the interop test
 )
 
 missing=()
@@ -31,6 +34,11 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "install_deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
+# wireshark-common asks whether non-root users may capture: answer "no" up front so that the
+# install never stops at a prompt (captures here run as root anyway).
+if printf '%s\n' "${missing[@]}" | grep -qx tshark; then
+  echo "wireshark-common wireshark-common/install-setuid boolean false" | $SUDO debconf-set-selections
+fi
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 echo "install_deps: done"

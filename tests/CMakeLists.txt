@@ -7,3 +7,11 @@ foreach(area geometry components)
     add_subdirectory(${area})
   endif()
 endforeach()
+# The paper's humanoid experiment (components/paper; needs the components build).
+if(TARGET hqp-paper)
+  add_subdirectory(paper)
+endif()
+# Multi-process integration tests of the whole graph (tests/integration): need the solver process.
+if(TARGET hqp_solver_node AND TARGET hqp_run_check)
+  add_subdirectory(integration)
+endif()

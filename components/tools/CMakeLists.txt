@@ -17,3 +17,7 @@ target_link_libraries(hqp-record PRIVATE hqp_dds_common)
 
 add_executable(hqp-target hqp_target.cpp)
 target_link_libraries(hqp-target PRIVATE hqp_dds_common)
+
+# hqp-loop-bench: latency of a running graph from its stamps and diagnostics (bench_loop.sh).
+add_executable(hqp-loop-bench hqp_loop_bench.cpp)
+target_link_libraries(hqp-loop-bench PRIVATE hqp_dds_common)

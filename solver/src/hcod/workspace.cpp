@@ -36,12 +36,14 @@ bool Workspace::resize(const Problem& p) {
     // Own blocks hold at most their level's rows; pre blocks hold rows of
     // higher levels, full rank, so at most n (a cap we also give the final block).
     const bool own = (b % 2 == 1) && b < 2 * L;
-    const int cap = own ? std::max(1, level_rows[b / 2]) : std::max(1, std::min(n, total));
+    // Pre blocks may also receive rows that add no rank (duplicates of active
+    // rows, within the tolerances): size them for every row of the problem.
+    const int cap = own ? std::max(1, level_rows[b / 2]) : std::max(1, total);
     blocks[b].rows.reserve(cap);
     blocks[b].W.resize(cap, cap);
     blocks[b].L.resize(n, n + 1);  // one spare column for appendHardRow
   }
-  const int max_block_rows = std::max({max_level_rows, std::min(n, total), 1});
+  const int max_block_rows = std::max({max_level_rows, total, 1});
   u.resize(n);
   ustar.resize(n);
   d.resize(n);

@@ -1,0 +1,79 @@
+// hqp-paper: the ICRA 2010 humanoid experiment offline (one process, no DDS): see paper_runner.hpp
+// and docs/paper-reproduction.md.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "paper_runner.hpp"
+
+namespace {
+
+void usage(FILE* f) {
+  std::fprintf(f,
+               "usage: hqp-paper --scenario FILE [--out DIR] [--solver warm|stage|scratch|cascade]\n"
+               "                 [--steps N] [--stage-costs] [--equality-costs] [--quiet]\n"
+               "  --scenario FILE    target schedule + stack (components/config/paper_scenario.json)\n"
+               "  --out DIR          writes DIR/steps.csv and DIR/summary.json (+ DIR/fig1.dat with --stage-costs)\n"
+               "  --solver M         the solver of the loop: HCOD with both warm starts (warm, default), level\n"
+               "                     warm start only (stage), none (scratch), or the cascade baseline\n"
+               "  --steps N          run only the first N steps\n"
+               "  --stage-costs      also time the stack truncated to 1..K levels with every variant (Fig. 1)\n"
+               "  --equality-costs   also time the equality-only levels with HCOD, SVD and COD recursions\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario_file, out_dir;
+  hqp::paper::RunOptions opt;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "hqp-paper: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--scenario") scenario_file = value();
+      else if (a == "--out") out_dir = value();
+      else if (a == "--solver") opt.mode = hqp::paper::solverModeFromString(value());
+      else if (a == "--steps") opt.steps = std::stoi(value());
+      else if (a == "--stage-costs") opt.stage_costs = true;
+      else if (a == "--equality-costs") opt.equality_costs = true;
+      else if (a == "--quiet") quiet = true;
+      else if (a == "--help" || a == "-h") {
+        usage(stdout);
+        return 0;
+      } else {
+        std::fprintf(stderr, "hqp-paper: unknown argument '%s'\n", a.c_str());
+        usage(stderr);
+        return 2;
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hqp-paper: %s: %s\n", a.c_str(), e.what());
+      return 2;
+    }
+  }
+  if (scenario_file.empty()) {
+    usage(stderr);
+    return 2;
+  }
+  try {
+    const hqp::paper::Scenario s = hqp::paper::loadScenario(scenario_file);
+    const hqp::paper::RunOutput out = hqp::paper::runScenario(s, opt);
+    const std::string summary = out_dir.empty() ? std::string() : hqp::paper::writeOutputs(s, opt, out, out_dir);
+    if (!quiet) {
+      if (!summary.empty()) std::printf("%s\n", summary.c_str());
+      else std::printf("%zu steps, final hand error %.3e\n", out.steps.size(), out.final_hand_error);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hqp-paper: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

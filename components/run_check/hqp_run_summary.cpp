@@ -1,0 +1,245 @@
+// hqp-run-summary: summary of an hqp-record JSONL recording of the TALOS graph (or any robot):
+// at every recorded robot_state, the joint-limit violation, the smallest collision distance and
+// the hand error to the current task target; the drift of the feet and the CoM from the first
+// state; solver statistics from solver_diagnostics. Usage: hqp-run-summary --help.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_check.hpp"
+
+namespace {
+
+using Json = nlohmann::json;
+
+const char* kUsage =
+    "usage: hqp-run-summary --recording FILE --urdf F [--srdf F] [--obstacles F] [--free-flyer]\n"
+    "                       [--hand-frame F] [--hand-task T] [--feet F1,F2] [--d-s M] [--json FILE]\n"
+    "Reads a JSONL file of hqp-record (robot_state, solver_diagnostics, task_targets) and prints:\n"
+    "hand error to the target of --hand-task (default right_hand, frame gripper_right_base_link)\n"
+    "at the end of each target, max joint-limit violation, min collision distance (pairs within\n"
+    "5 cm; SRDF-filtered self pairs and obstacles) against --d-s (default 0.005 m), drift of the\n"
+    "--feet frames (default left_sole_link,right_sole_link) and of the CoM, solver statistics.\n"
+    "--json writes the figures as one JSON object. Exit 0, 1 on unreadable input, 2 on bad flags.\n";
+
+double quantile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * static_cast<double>(v.size())) - 1));
+  return v[p <= 0 ? 0 : i];
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+hqp::runcheck::StateSample sampleOf(const Json& d) {
+  hqp::runcheck::StateSample s;
+  s.seq = d.at("seq").get<std::uint64_t>();
+  s.stamp = d.at("header").at("stamp").at("sec").get<double>() +
+            1e-9 * d.at("header").at("stamp").at("nanosec").get<double>();
+  s.names = d.at("name").get<std::vector<std::string>>();
+  s.position = d.at("position").get<std::vector<double>>();
+  s.has_free_flyer = d.at("has_free_flyer").get<bool>();
+  if (s.has_free_flyer) {
+    const Json& p = d.at("base_pose");
+    s.base = {p["position"]["x"].get<double>(),    p["position"]["y"].get<double>(),
+              p["position"]["z"].get<double>(),    p["orientation"]["x"].get<double>(),
+              p["orientation"]["y"].get<double>(), p["orientation"]["z"].get<double>(),
+              p["orientation"]["w"].get<double>()};
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string recording, urdf, srdf, obstacles, json_out;
+  std::string hand_frame = "gripper_right_base_link", hand_task = "right_hand";
+  std::vector<std::string> feet = {"left_sole_link", "right_sole_link"};
+  bool free_flyer = false;
+  double d_s = 0.005;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (a == "--recording") recording = value();
+      else if (a == "--urdf") urdf = value();
+      else if (a == "--srdf") srdf = value();
+      else if (a == "--obstacles") obstacles = value();
+      else if (a == "--free-flyer") free_flyer = true;
+      else if (a == "--hand-frame") hand_frame = value();
+      else if (a == "--hand-task") hand_task = value();
+      else if (a == "--feet") feet = split(value());
+      else if (a == "--d-s") d_s = std::stod(value());
+      else if (a == "--json") json_out = value();
+      else throw std::invalid_argument("unknown argument " + a);
+    }
+    if (recording.empty() || urdf.empty()) throw std::invalid_argument("--recording and --urdf are required");
+  } catch (const std::exception& e) {
+    std::cerr << "hqp-run-summary: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+
+  try {
+    hqp::runcheck::StateChecker checker(urdf, srdf, obstacles, free_flyer);
+    std::ifstream in(recording);
+    if (!in) throw std::runtime_error("cannot read " + recording);
+
+    std::optional<Eigen::Vector3d> target;
+    struct Segment { Eigen::Vector3d target; double final_error = NAN; long states = 0; };
+    std::vector<Segment> segments;
+    long states = 0, below_ds = 0, bad_lines = 0;
+    double max_violation = 0, min_distance = INFINITY;
+    std::map<int, double> preexisting;
+    std::string preexisting_names;
+    double preexisting_decrease = 0;
+    std::string worst_joint, closest_pair;
+    std::vector<Eigen::Isometry3d> feet0;
+    Eigen::Vector3d com0 = Eigen::Vector3d::Zero();
+    double feet_drift = 0, feet_rot_drift = 0, com_drift = 0;
+    double hand_error = NAN;
+    std::vector<double> solve, cycle, iters;
+    long diags = 0, holds = 0, not_optimal = 0, rejected = 0;
+    Json last_diag;
+
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty()) continue;
+      Json rec;
+      try {
+        rec = Json::parse(line);
+      } catch (const std::exception&) {
+        ++bad_lines;  // a line cut by a kill: ignore
+        continue;
+      }
+      const std::string topic = rec.value("topic", "");
+      const Json& d = rec["data"];
+      if (topic == "task_targets" && d.value("task", "") == hand_task) {
+        const Json& p = d["pose"]["position"];
+        target = Eigen::Vector3d(p["x"].get<double>(), p["y"].get<double>(), p["z"].get<double>());
+        segments.push_back({*target, NAN, 0});
+      } else if (topic == "robot_state") {
+        const Eigen::VectorXd q = checker.configuration(sampleOf(d));
+        const hqp::runcheck::StateMetrics m = checker.check(q);
+        ++states;
+        if (m.limit_violation > max_violation) {
+          max_violation = m.limit_violation;
+          worst_joint = m.worst_joint;
+        }
+        // Pairs closer than d_s at the first state are reported apart (e.g. two collision
+        // bodies of one rigid part that the SRDF leaves enabled: their distance cannot change).
+        if (states == 1)
+          for (const auto& [pair, d] : m.close)
+            if (d < d_s) {
+              preexisting[pair] = d;
+              preexisting_names += (preexisting_names.empty() ? "" : ", ") + checker.pairName(pair);
+            }
+        bool below = false;
+        for (const auto& [pair, d] : m.close) {
+          auto it = preexisting.find(pair);
+          if (it != preexisting.end()) {
+            preexisting_decrease = std::max(preexisting_decrease, it->second - d);
+            continue;
+          }
+          if (d < min_distance) {
+            min_distance = d;
+            closest_pair = checker.pairName(pair);
+          }
+          below = below || d < d_s;
+        }
+        if (below) ++below_ds;
+        if (feet0.empty()) {
+          for (const auto& f : feet) feet0.push_back(checker.framePose(f));
+          com0 = checker.com();
+        }
+        for (size_t k = 0; k < feet.size(); ++k) {
+          const Eigen::Isometry3d X = checker.framePose(feet[k]);
+          feet_drift = std::max(feet_drift, (X.translation() - feet0[k].translation()).norm());
+          feet_rot_drift = std::max(feet_rot_drift, hqp::runcheck::rotationAngle(feet0[k].linear(), X.linear()));
+        }
+        com_drift = std::max(com_drift, (checker.com() - com0).norm());
+        if (target) {
+          hand_error = (checker.framePose(hand_frame).translation() - *target).norm();
+          segments.back().final_error = hand_error;
+          ++segments.back().states;
+        }
+      } else if (topic == "solver_diagnostics") {
+        ++diags;
+        solve.push_back(d["solve_time"].get<double>() * 1e6);
+        cycle.push_back(d["cycle_time"].get<double>() * 1e6);
+        iters.push_back(d["iterations"].get<double>());
+        if (d["status"].get<int>() != 0) ++not_optimal;
+        if (d["status_text"].get<std::string>().find("hold") != std::string::npos) ++holds;
+        if (!d["rejected_blocks"].empty()) ++rejected;
+        last_diag = d;
+      }
+    }
+    if (states == 0) throw std::runtime_error(recording + ": no robot_state sample");
+
+    std::printf("summary of %s\n", recording.c_str());
+    std::printf("  robot states checked        %ld\n", states);
+    for (size_t k = 0; k < segments.size(); ++k)
+      std::printf("  target %zu [%.3f %.3f %.3f]  hand error at its end %.2e m (%ld states)\n", k + 1,
+                  segments[k].target.x(), segments[k].target.y(), segments[k].target.z(), segments[k].final_error,
+                  segments[k].states);
+    std::printf("  final hand error            %.2e m (%s)\n", hand_error, hand_frame.c_str());
+    std::printf("  max joint-limit violation   %.2e%s%s\n", max_violation, worst_joint.empty() ? "" : " at ",
+                worst_joint.c_str());
+    if (std::isfinite(min_distance))
+      std::printf("  min collision distance      %.4f m (%s; d_s %.4f m; %ld states below d_s)\n", min_distance,
+                  closest_pair.c_str(), d_s, below_ds);
+    else
+      std::printf("  min collision distance      > 0.05 m (no pair within 5 cm)\n");
+    if (!preexisting.empty())
+      std::printf("  below d_s from the start    %s (distance decreased by %.1e m at most)\n",
+                  preexisting_names.c_str(), preexisting_decrease);
+    std::printf("  feet drift                  %.2e m, %.2e rad; CoM drift %.2e m\n", feet_drift, feet_rot_drift,
+                com_drift);
+    std::printf("  solver cycles               %ld (%ld not optimal, %ld hold, %ld with a rejected block)\n", diags,
+                not_optimal, holds, rejected);
+    if (diags > 0) {
+      std::printf("  solve time [us]             median %.0f  p99 %.0f  max %.0f\n", quantile(solve, 0.5),
+                  quantile(solve, 0.99), quantile(solve, 1.0));
+      std::printf("  cycle time [us]             median %.0f  p99 %.0f  max %.0f\n", quantile(cycle, 0.5),
+                  quantile(cycle, 0.99), quantile(cycle, 1.0));
+      std::printf("  iterations                  median %.0f  max %.0f\n", quantile(iters, 0.5), quantile(iters, 1.0));
+      std::printf("  levels (rows):");
+      for (size_t k = 0; k < last_diag["level_names"].size(); ++k)
+        std::printf(" %s(%d)", last_diag["level_names"][k].get<std::string>().c_str(),
+                    last_diag["level_rows"][k].get<int>());
+      std::printf("\n");
+    }
+    if (bad_lines > 0) std::printf("  (%ld unreadable line(s) skipped)\n", bad_lines);
+    if (!json_out.empty()) {
+      Json o{{"states", states},          {"final_hand_error", hand_error},     {"max_limit_violation", max_violation},
+             {"min_distance", std::isfinite(min_distance) ? Json(min_distance) : Json(nullptr)},
+             {"states_below_ds", below_ds}, {"feet_drift", feet_drift},       {"feet_rot_drift", feet_rot_drift},
+             {"com_drift", com_drift},    {"cycles", diags},                  {"holds", holds},
+             {"not_optimal", not_optimal}, {"solve_us_median", quantile(solve, 0.5)},
+             {"solve_us_p99", quantile(solve, 0.99)}};
+      std::ofstream(json_out) << o.dump() << "\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "hqp-run-summary: " << e.what() << "\n";
+    return 1;
+  }
+}

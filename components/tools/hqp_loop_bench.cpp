@@ -1,0 +1,248 @@
+// hqp-loop-bench: measures a running control graph from outside (launch_scripts/bench_loop.sh
+// starts the graph). Subscribes to robot_state, joint_velocity_command, solver_diagnostics and
+// constraint_blocks for --duration seconds and prints, from the stamps and the diagnostics:
+//   end-to-end latency: command reception (here) - state stamp (robot_state, at publication),
+//                       matched by the command's state_seq;
+//   solver cycle:       diagnostics cycle_time (state taken -> command published) and solve_time;
+//   transport:          end-to-end - solver cycle (state to the solver, command to here, wake-ups);
+//   collision:          block reception (here) - block stamp (the state's), i.e. state transport +
+//                       distance computation + block transport (parallel to the solver in latest mode);
+//   missed cycles:      states never answered by a command, state periods > 1.5 nominal periods,
+//                       and state sequence gaps seen here.
+// Same host only (one system clock). Usage: hqp-loop-bench --help.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#include "cli_args.hpp"
+#include "hqp_dds/endpoints.hpp"
+#include "hqp_dds/log.hpp"
+#include "hqp_dds/qos.hpp"
+#include "hqp_dds/shutdown.hpp"
+#include "hqp_dds/topics.hpp"
+
+namespace hqp::tools {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+const char* kUsage =
+    "usage: hqp-loop-bench [DDS options] [--duration S] [--rate HZ] [--wait S]\n"
+    "  --duration S  measurement window (default 60)\n"
+    "  --rate HZ     nominal state rate, for the missed-period count (default 1000)\n"
+    "  --wait S      how long to wait for the graph's first command (default 20)\n"
+    "Prints latency figures of the running graph (see the header of hqp_loop_bench.cpp).\n"
+    "Exit 0, 1 if no command arrived, 2 on bad arguments.\n\n";
+
+double sysNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+double stampOf(const std_msgs::msg::Header& h) { return h.stamp().sec() + 1e-9 * h.stamp().nanosec(); }
+
+struct Rec {
+  std::uint64_t seq;
+  double stamp, rx, a, b;  // a, b: message-specific (diagnostics: cycle, solve time)
+};
+
+template <class Msg>
+class Recorder : public fdds::DataReaderListener {
+ public:
+  explicit Recorder(bool (*fill)(const Msg&, Rec&)) : fill_(fill) { recs_.reserve(200000); }
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&msg_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      Rec r{0, 0, sysNow(), 0, 0};
+      if (!fill_(msg_, r)) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (on_) recs_.push_back(r);
+      ++count_;
+    }
+  }
+  void start() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    on_ = true;
+  }
+  std::vector<Rec> stop() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    on_ = false;
+    return recs_;
+  }
+  std::uint64_t count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+
+ private:
+  bool (*fill_)(const Msg&, Rec&);
+  Msg msg_;
+  std::mutex mutex_;
+  bool on_ = false;
+  std::uint64_t count_ = 0;
+  std::vector<Rec> recs_;
+};
+
+struct Stats {
+  double median = NAN, p99 = NAN, max = NAN;
+  size_t n = 0;
+};
+Stats stats(std::vector<double> v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * v.size())) - 1)]; };
+  s.median = q(0.5);
+  s.p99 = q(0.99);
+  s.max = v.back();
+  return s;
+}
+void row(const char* name, const Stats& s) {
+  std::printf("  %-34s %9.1f %9.1f %9.1f %9zu\n", name, s.median * 1e6, s.p99 * 1e6, s.max * 1e6, s.n);
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  log::set_program("hqp-loop-bench");
+  install_shutdown_handlers();
+  dds::DdsOptions opts;
+  double duration_s = 60, rate = 1000, wait_s = 20;
+  try {
+    CliArgs args(dds::parse_dds_flags(argc, argv, opts));
+    if (args.flag("--help", "-h")) {
+      std::cout << kUsage << dds::dds_flags_help();
+      return 0;
+    }
+    duration_s = args.number("--duration", 60);
+    rate = args.number("--rate", 1000);
+    wait_s = args.number("--wait", 20);
+    if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
+    if (duration_s <= 0 || rate <= 0) throw std::invalid_argument("--duration and --rate must be > 0");
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "hqp-loop-bench: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  try {
+    dds::Participant p(opts, "hqp-loop-bench");
+    Recorder<msg::RobotState> states(+[](const msg::RobotState& m, Rec& r) {
+      r.seq = m.seq();
+      r.stamp = stampOf(m.header());
+      return true;
+    });
+    Recorder<msg::JointVelocityCommand> commands(+[](const msg::JointVelocityCommand& m, Rec& r) {
+      r.seq = m.state_seq();
+      r.stamp = stampOf(m.header());
+      r.a = m.mode();
+      return true;
+    });
+    Recorder<msg::SolverDiagnostics> diags(+[](const msg::SolverDiagnostics& m, Rec& r) {
+      r.seq = m.state_seq();
+      r.a = m.cycle_time();
+      r.b = m.solve_time();
+      return true;
+    });
+    Recorder<msg::ConstraintBlock> blocks(+[](const msg::ConstraintBlock& m, Rec& r) {
+      r.seq = m.state_seq();
+      r.stamp = stampOf(m.header());
+      r.a = m.rows();
+      return true;
+    });
+    const auto untimed = dds::stream_reader_qos(dds::kUntimed);
+    dds::Reader<msg::RobotState> rs(p, p.topic_name(dds::topics::robot_state), untimed, &states);
+    dds::Reader<msg::JointVelocityCommand> rc(p, p.topic_name(dds::topics::joint_velocity_command), untimed, &commands);
+    dds::Reader<msg::SolverDiagnostics> rd(p, p.topic_name(dds::topics::solver_diagnostics), untimed, &diags);
+    dds::Reader<msg::ConstraintBlock> rb(p, p.topic_name(dds::topics::constraint_blocks), untimed, &blocks);
+
+    using namespace std::chrono;
+    const auto give_up = steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(wait_s));
+    while (commands.count() < 100 && steady_clock::now() < give_up && !shutdown_requested())
+      wait_for_shutdown(milliseconds(20));
+    if (commands.count() < 100) {
+      log::error("no commands from the graph within ", wait_s, " s (domain ", opts.domain_id, ", topic ",
+                 p.topic_name(dds::topics::joint_velocity_command), ")");
+      return 1;
+    }
+    std::fprintf(stderr, "hqp-loop-bench: measuring for %.0f s\n", duration_s);
+    states.start();
+    commands.start();
+    diags.start();
+    blocks.start();
+    wait_for_shutdown(duration_cast<milliseconds>(duration<double>(duration_s)));
+    const auto S = states.stop();
+    const auto C = commands.stop();
+    const auto D = diags.stop();
+    const auto B = blocks.stop();
+
+    std::unordered_map<std::uint64_t, const Rec*> state_of, diag_of;
+    for (const Rec& r : S) state_of[r.seq] = &r;
+    for (const Rec& r : D) diag_of[r.seq] = &r;
+    std::unordered_map<std::uint64_t, double> cmd_rx;
+    size_t holds = 0;
+    for (const Rec& r : C) {
+      cmd_rx.emplace(r.seq, r.rx);
+      holds += r.a != 0;
+    }
+    std::vector<double> e2e, cycle, solve, transport, coll, period, state_rx;
+    for (const Rec& r : C) {
+      auto it = state_of.find(r.seq);
+      if (it == state_of.end()) continue;
+      if (cmd_rx[r.seq] != r.rx) continue;  // first answer only
+      const double l = r.rx - it->second->stamp;
+      e2e.push_back(l);
+      auto d = diag_of.find(r.seq);
+      if (d != diag_of.end()) transport.push_back(l - d->second->a);
+    }
+    for (const Rec& r : D) {
+      cycle.push_back(r.a);
+      solve.push_back(r.b);
+    }
+    for (const Rec& r : B) coll.push_back(r.rx - r.stamp);
+    size_t late = 0, gaps = 0, unanswered = 0;
+    const double T = 1.0 / rate;
+    for (size_t i = 1; i < S.size(); ++i) {
+      const double dt = S[i].stamp - S[i - 1].stamp;
+      period.push_back(dt);
+      if (dt > 1.5 * T) ++late;
+      if (S[i].seq != S[i - 1].seq + 1) gaps += S[i].seq - S[i - 1].seq - 1;
+    }
+    for (const Rec& r : S) {
+      state_rx.push_back(r.rx - r.stamp);
+      // The last states of the window may be answered after it closed.
+      if (r.stamp < S.back().stamp - 0.05 && cmd_rx.find(r.seq) == cmd_rx.end()) ++unanswered;
+    }
+
+    const Stats se2e = stats(e2e), scyc = stats(cycle), ssol = stats(solve), str = stats(transport);
+    std::printf("hqp-loop-bench: %s, %.0f s at %.0f Hz (nominal)\n", p.topic_name("").c_str(), duration_s, rate);
+    std::printf("  %-34s %9s %9s %9s %9s\n", "[us]", "median", "p99", "max", "samples");
+    row("end-to-end state -> command", se2e);
+    row("  solver cycle (diagnostics)", scyc);
+    row("    of which HQP solve", ssol);
+    row("  transport + wake-ups (e2e - cycle)", str);
+    row("state -> this reader", stats(state_rx));
+    row("collision block (state -> block here)", stats(coll));
+    row("state period", stats(period));
+    std::printf("  share of the median end-to-end: solver %.0f%% (HQP solve %.0f%%), transport %.0f%%; collision "
+                "runs beside it (its median is %.0f%% of the period)\n",
+                100 * scyc.median / se2e.median, 100 * ssol.median / se2e.median, 100 * str.median / se2e.median,
+                100 * stats(coll).median / T);
+    std::printf("  states %zu, commands %zu (hold %zu), unanswered states %zu, late periods (> 1.5 T) %zu, "
+                "state seq gaps here %zu\n",
+                S.size(), C.size(), holds, unanswered, late, gaps);
+    std::printf("  target p99 < 1000 us: %s; missed cycles (unanswered + late): %zu\n",
+                se2e.p99 < 1e-3 ? "met" : "NOT met", unanswered + late);
+    return 0;
+  } catch (const std::exception& e) {
+    log::error(e.what());
+    return 1;
+  }
+}
+
+}  // namespace hqp::tools
+
+int main(int argc, char** argv) { return hqp::tools::run(argc, argv); }
