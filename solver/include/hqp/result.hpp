@@ -47,6 +47,9 @@ struct Result {
   /// Sign convention: stationarity  sum_j A_j^T lambda_j = 0, with
   /// lambda_i >= 0 for a row held at its upper bound and <= 0 at its lower
   /// bound (for level k's own rows lambda = w). Inactive rows have 0.
+  /// The sign rule holds at the first level below a row's own that needs it;
+  /// a row needed by an intermediate level acts as an equality further down,
+  /// where its multiplier may take either sign (lexicographic rule).
   /// Filled by the HCOD solver; baselines may leave it empty.
   std::vector<Eigen::VectorXd> lambda;
   int iterations = 0;
