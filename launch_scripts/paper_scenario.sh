@@ -105,32 +105,9 @@ stop_all() {
 trap 'echo "paper_scenario: interrupted" >&2; stop_all; exit 130' INT TERM
 trap 'stop_all' EXIT
 
-start() {
-  local name="$1"; shift
-  "$@" >"$run_dir/$name.log" 2>&1 &
-  pids[$name]=$!
-}
-check_alive() {
-  local name
-  for name in "${!pids[@]}"; do
-    if ! kill -0 "${pids[$name]}" 2>/dev/null; then
-      wait "${pids[$name]}" 2>/dev/null
-      echo "paper_scenario: $name died (status $?); log $run_dir/$name.log" >&2
-      tail -n 5 "$run_dir/$name.log" >&2
-      unset "pids[$name]"
-      failed=1
-      return 1
-    fi
-  done
-}
-wait_for() {
-  local file="$1" pattern="$2" timeout="$3" t=0
-  while ! grep -q -- "$pattern" "$file" 2>/dev/null; do
-    check_alive || return 1
-    [ $t -ge $((timeout * 10)) ] && { echo "paper_scenario: timeout waiting for '$pattern' in $file" >&2; return 1; }
-    sleep 0.1; t=$((t + 1))
-  done
-}
+# start, check_alive, wait_for
+log_prefix=paper_scenario
+source "$(dirname "${BASH_SOURCE[0]}")/lib/processes.sh"
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 sleep_until() {  # sleep_until MS: until MS milliseconds after the graph started, checking processes
   local left

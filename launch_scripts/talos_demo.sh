@@ -92,35 +92,9 @@ on_signal() {
 trap on_signal INT TERM
 trap 'stop_all' EXIT
 
-start() {  # start NAME ARGS...: stderr and stdout to NAME.log
-  local name="$1"; shift
-  "$@" >"$run_dir/$name.log" 2>&1 &
-  pids[$name]=$!
-}
-
-check_alive() {
-  local name
-  for name in "${!pids[@]}"; do
-    if ! kill -0 "${pids[$name]}" 2>/dev/null; then
-      wait "${pids[$name]}" 2>/dev/null
-      echo "talos_demo: $name died (status $?); its log: $run_dir/$name.log" >&2
-      tail -n 5 "$run_dir/$name.log" >&2
-      unset "pids[$name]"
-      failed=1
-      return 1
-    fi
-  done
-}
-
-# wait_for FILE PATTERN SECONDS: polls a log for an event (bounded), fails if a process died.
-wait_for() {
-  local file="$1" pattern="$2" timeout="$3" t=0
-  while ! grep -q -- "$pattern" "$file" 2>/dev/null; do
-    check_alive || return 1
-    [ $t -ge $((timeout * 10)) ] && { echo "talos_demo: timeout waiting for '$pattern' in $file" >&2; return 1; }
-    sleep 0.1; t=$((t + 1))
-  done
-}
+# start, check_alive, wait_for
+log_prefix=talos_demo
+source "$(dirname "${BASH_SOURCE[0]}")/lib/processes.sh"
 
 phase_wait() {  # a scenario phase: $phase seconds, checking the processes every 0.2 s
   local n=$(awk -v p="$phase" 'BEGIN { printf "%d", p * 5 }') i

@@ -1,6 +1,7 @@
 #include "decomposition.hpp"
 
 #include "block_reflector.hpp"
+#include "plane_rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,11 +21,6 @@ void rotate(A&& a, B&& b, double c, double s) {
   }
 }
 
-/// sqrt(a^2 + b^2); hypot only where the squares would underflow (it is slow).
-double planeNorm(double a, double b) {
-  const double rho = std::sqrt(a * a + b * b);
-  return rho > 1e-150 ? rho : std::hypot(a, b);
-}
 
 bool addsRank(double rho, double row_norm, double threshold) {
   return rho > threshold * std::max(1.0, row_norm);

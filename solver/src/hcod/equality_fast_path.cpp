@@ -7,21 +7,13 @@
 #include "equality_fast_path.hpp"
 
 #include "block_reflector.hpp"
+#include "plane_rotation.hpp"
 
 #include <Eigen/Householder>
 #include <algorithm>
 #include <cmath>
 
 namespace hqp::detail {
-namespace {
-
-double planeNorm(double a, double b) {
-  const double rho = std::sqrt(a * a + b * b);
-  return rho > 1e-150 ? rho : std::hypot(a, b);
-}
-
-}  // namespace
-
 Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   const Problem& p = *ws.problem;
   const int n = ws.n;
