@@ -49,26 +49,22 @@ bool prepareRows(detail::Workspace& ws, const Problem& p) {
       equality_only = equality_only && r.equality;
       r.block = -1;
       r.side = 0;
-      r.bound_var = -1;  // counts non-zeros below, column by column (storage order)
+      r.bound_var = -1;
       r.bound_coef = 0;
-      r.norm = 0;
     }
-    detail::RowInfo* rows = ws.rows.data() + ws.level_offset[k];
-    for (int j = 0; j < p.n; ++j) {
-      const double* col = L.A.col(j).data();
-      for (int i = 0; i < L.rows(); ++i) {
-        const double a = col[i];
-        if (a == 0.0) continue;
-        detail::RowInfo& r = rows[i];
-        r.bound_var = r.bound_coef == 0.0 ? j : -2;  // -2: more than one non-zero
-        r.bound_coef = a;
-        r.norm += a * a;
-      }
-    }
+    // Row-major copy, then one contiguous pass per row: non-zeros and norm.
+    if (L.rows() > 0) ws.A.middleRows(ws.level_offset[k], L.rows()) = L.A;
     for (int i = 0; i < L.rows(); ++i) {
-      detail::RowInfo& r = rows[i];
-      if (r.bound_var < 0) r.bound_var = -1;
-      r.norm = std::sqrt(r.norm);
+      detail::RowInfo& r = ws.rows[ws.level_offset[k] + i];
+      const auto a = ws.A.row(ws.level_offset[k] + i);
+      const double norm2 = a.squaredNorm();
+      if ((a.array() != 0.0).count() == 1) {
+        Eigen::Index j = 0;
+        a.cwiseAbs().maxCoeff(&j);
+        r.bound_var = static_cast<int>(j);
+        r.bound_coef = a[j];
+      }
+      r.norm = std::sqrt(norm2);
     }
     detectScaledIdentity(ws, k, L);
   }

@@ -72,7 +72,12 @@ std::optional<ValidationError> validate(const Problem& p) {
       return fail(k, -1, "ub", "has " + std::to_string(L.ub.size()) + " entries for " + std::to_string(m) + " rows");
     if (!L.row_ids.empty() && static_cast<Eigen::Index>(L.row_ids.size()) != m)
       return fail(k, -1, "row_ids", "has " + std::to_string(L.row_ids.size()) + " entries for " + std::to_string(m) + " rows");
-    const bool all_finite = L.A.allFinite();  // fast path: one vectorised pass
+    // Fast path, vectorised: 0 * x is NaN exactly when x is not finite; the
+    // comparisons are false with a NaN. Row by row only to name the culprit.
+    const bool all_finite = m == 0 || !std::isnan((L.A.array() * 0.0).sum());
+    const bool bounds_ok = m == 0 || ((L.lb.array() <= L.ub.array()) && (L.lb.array() < kInf) &&
+                                      (L.ub.array() > -kInf)).all();
+    if (all_finite && bounds_ok) continue;
     for (Eigen::Index i = 0; i < m; ++i) {
       for (Eigen::Index j = 0; !all_finite && j < p.n; ++j) {
         if (!std::isfinite(L.A(i, j))) {

@@ -286,10 +286,11 @@ TEST(HcodWarmStart, WarmTrajectoryUsesFewerIterations) {
     warm_total += st.warm_iterations;
     cold_total += st.cold_iterations;
   }
-  // A real saving, not a tie broken by one iteration. Measured: about 11% fewer
-  // iterations on these random trajectories (the guess of hard rows is dropped
-  // when it implies a violated dependent row); the target is much more.
-  EXPECT_LT(warm_total, 0.95 * cold_total) << "warm " << warm_total << " cold " << cold_total;
+  // A real saving, not a tie broken by one iteration. Measured: warm 33,395
+  // against cold 127,520 (26%): most steps are certified by the replay of the
+  // remembered active set (one iteration), the others resume the search at the
+  // first stage whose certificate fails.
+  EXPECT_LT(warm_total, 0.4 * cold_total) << "warm " << warm_total << " cold " << cold_total;
   std::printf("iterations over 5 x 300 humanoid steps: warm %ld, cold %ld\n", warm_total, cold_total);
 }
 
@@ -321,10 +322,7 @@ Problem resolveProblem(bool bounds, bool collision_inequalities, std::uint32_t s
   return randomHlsp(o, seed);
 }
 
-// KNOWN FAILURE, disabled so that CI stays green: the time warm start of hard
-// rows is dropped when the guess implies a violated dependent row, and the
-// re-solve then costs as much as a cold one (see the issue note).
-TEST(HcodWarmStart, DISABLED_ResolvingASmallProblemIsNotDearerThanCold) {
+TEST(HcodWarmStart, ResolvingASmallProblemIsNotDearerThanCold) {
   // One level, n = 4: an equality and three one-sided inequalities (random
   // draw, probe seed 514), optimum with row 1 (equality) and row 2 (upper) held.
   Problem p;
@@ -347,17 +345,13 @@ TEST(HcodWarmStart, DISABLED_ResolvingASmallProblemIsNotDearerThanCold) {
   ASSERT_EQ(again.status, Status::Optimal);
   EXPECT_EQ(sameResult(p, cold, again), "");
   EXPECT_LE(again.iterations, cold.iterations) << "warm re-solve of the same problem";
-  EXPECT_LE(again.iterations, 4) << "one LSE and one multiplier check per stage";
+  EXPECT_EQ(again.iterations, 1) << "the remembered active set is certified by one replay";
 }
 
-// KNOWN FAILURE, disabled so that CI stays green: the time warm start of hard
-// rows is dropped when the guess implies a violated dependent row, and the
-// re-solve then costs as much as a cold one (see the issue note).
-TEST(HcodWarmStart, DISABLED_ResolvingTheSameProblemIsNearlyFree) {
+TEST(HcodWarmStart, ResolvingTheSameProblemIsNearlyFree) {
   // Sec. XI: started from the previous optimum's active set, an unchanged
-  // problem needs no active-set change: one LSE and a multiplier check per
-  // level (and per guess), so at most 2 iterations per stage (levels + the
-  // minimum-norm stage).
+  // problem needs no active-set change: the replay decomposes the remembered
+  // set once and certifies it (one iteration, no active-set change).
   for (bool bounds : {false, true}) {
     for (bool collision_inequalities : {false, true}) {
       for (std::uint32_t seed : {500u, 501u, 502u}) {
@@ -368,8 +362,7 @@ TEST(HcodWarmStart, DISABLED_ResolvingTheSameProblemIsNearlyFree) {
         const Result& again = warm.solve(p);
         ASSERT_EQ(again.status, Status::Optimal);
         EXPECT_EQ(sameResult(p, cold, again), "");
-        const int stages = static_cast<int>(p.levels.size()) + 1;
-        EXPECT_LE(again.iterations, 2 * stages)
+        EXPECT_EQ(again.iterations, 1)
             << "bounds " << bounds << ", collision inequalities " << collision_inequalities << ", seed " << seed
             << ": cold " << cold.iterations << " iterations, warm re-solve of the same problem " << again.iterations;
       }

@@ -16,9 +16,6 @@ double usSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-int ownBlock(int k) { return 2 * k + 1; }
-int preBlock(int k) { return 2 * k; }
-
 }  // namespace
 
 ActiveSearch::ActiveSearch(Workspace& ws, const SolverOptions& options, bool use_memory)
@@ -59,7 +56,10 @@ Status ActiveSearch::run() {
   ws_.iterations = 0;
   ws_.degenerate_steps = 0;
   std::fill(ws_.level_lambda_valid.begin(), ws_.level_lambda_valid.end(), 0);
-  for (int k = 0; k < ws_.levels; ++k) {
+  const int stages = has_inequalities_ ? ws_.levels + 1 : ws_.levels;
+  const int first = use_memory_ ? replayRemembered() : 0;
+  if (first == stages) return Status::Optimal;
+  for (int k = first; k < ws_.levels; ++k) {
     const Status s = solveLevel(k);
     if (s != Status::Optimal) return s;
   }
@@ -277,7 +277,10 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
   const double dn = ws_.d.norm();
   blocking = -1;
   double best = 1.0;
-  if (dn == 0.0) return 1.0;
+  // A step at the rounding level of u (e.g. after releasing one of several
+  // copies of an active row) moves nothing: letting it block makes copies
+  // enter and leave in turn forever.
+  if (dn <= 1e-14 * (1.0 + ws_.u.norm())) return 1.0;
   const int end = ws_.level_offset[kmax + 1];
   for (int g = 0; g < end; ++g) {
     const RowInfo& r = ws_.rows[g];
@@ -428,6 +431,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) 
 
 void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {
   RowInfo& r = ws_.rows[g];
+
   r.side = side;
   const auto t0 = Clock::now();
   if (own >= 0 && r.level == k) {
@@ -454,9 +458,16 @@ void ActiveSearch::deactivate(int g, int own) {
   const int pos = static_cast<int>(std::find(B.rows.begin(), B.rows.end(), g) - B.rows.begin());
   r.block = -1;
   const auto t0 = Clock::now();
+  const int rank_before = B.r;
   removeRow(ws_, b, pos, opt_.rank_threshold);
   const int last = own >= 0 ? own : static_cast<int>(ws_.blocks.size()) - 1;
-  if (b < last) rebuildBlocks(ws_, b + 1, last, opt_.rank_threshold);
+  // A dependent row left: the block's columns still span the same space and
+  // the later blocks are intact. A rank lost frees one column for them.
+  if (b < last && B.r != rank_before) {
+    if (B.r == rank_before - 1) passFreedColumn(ws_, b, last, opt_.rank_threshold);
+    else rebuildBlocks(ws_, b + 1, last, opt_.rank_threshold);
+  }
+
   ws_.t_decomposition += usSince(t0);
 }
 

@@ -8,6 +8,9 @@
 
 namespace hqp::detail {
 
+inline int ownBlock(int k) { return 2 * k + 1; }
+inline int preBlock(int k) { return 2 * k; }
+
 class ActiveSearch {
  public:
   ActiveSearch(Workspace& ws, const SolverOptions& options, bool use_memory);
@@ -20,6 +23,20 @@ class ActiveSearch {
 
  private:
   Status solveLevel(int k);  ///< k == levels: the minimum-norm stage
+  /// Decomposes the remembered active set of every stage and certifies its
+  /// solution (active_set_replay.cpp). Returns the number of stages that the
+  /// search need not solve again: all of them when the remembered set is
+  /// optimal; otherwise the blocks of the later stages are left empty and
+  /// ws.u is the optimum of the kept ones.
+  int replayRemembered();
+  /// Appends the remembered rows of block b (levels <= max_level) that still
+  /// exist; false when the block's preallocated size would be exceeded.
+  bool loadRemembered(int b, int max_level);
+  /// Lowest level with a row outside the own blocks (inactive, or a hard row
+  /// of a pre block) beyond its bounds at ws.u, among levels 0..levels-1;
+  /// `levels` when there is none.
+  int firstInfeasibleLevel(int levels) const;
+  void clearBlocksFrom(int first_block);
   void initialOwnRows(int k);
   bool tryHardGuess(int k, int pre, int own);
   /// ustar = LSE optimum of blocks from..last with the current point fixed

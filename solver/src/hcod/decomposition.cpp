@@ -155,7 +155,7 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold, bool drop_depend
   for (int i = 1; slice && i < m; ++i)
     slice = B.rows[i] == B.rows[0] + i && ws.rows[B.rows[i]].level == first.level && ws.rows[B.rows[i]].bound_var < 0;
   if (slice && m > 1)
-    ws.D.topLeftCorner(m, nf).noalias() = ws.problem->levels[first.level].A.middleRows(first.row, m) * ws.Y.rightCols(nf);
+    ws.D.topLeftCorner(m, nf).noalias() = ws.A.middleRows(B.rows[0], m) * ws.Y.rightCols(nf);
   else
     for (int i = 0; i < m; ++i) ws.rowCoordinates(B.rows[i], c0, ws.D.row(i).head(nf));
   factorize(ws, B, m, nf, threshold, drop_dependent);
@@ -297,6 +297,79 @@ void removeRow(Workspace& ws, int b, int pos, double threshold) {
     return;
   }
   factorize(ws, B, m - 1, r, threshold);
+}
+
+void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
+  int f = blockEnd(ws, b);  // the freed column, in front of block b + 1
+  Eigen::VectorXd& yf = ws.scratch_n;  // size n
+  for (int bb = b + 1; bb <= last; ++bb) {
+    Block& B = ws.blocks[bb];
+    if (B.identity) {  // owns every remaining column
+      B.c0 = f;
+      B.r = ws.n - f;
+      return;
+    }
+    const int m = B.m(), r = B.r;
+    B.c0 = f;
+    if (m == 0) continue;
+    // Coordinates of the block's rows in column f, in the row space of W:
+    // H_b gains the column [x_L; x_N] in front of its own columns.
+    yf = ws.Y.col(f);
+    auto xw = ws.lam_rows.head(m);
+    auto x = ws.res.head(m);
+    double max_norm = 0.0;
+    for (int i = 0; i < m; ++i) {
+      x[i] = ws.rowDot(B.rows[i], yf);
+      max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
+    }
+    xw.noalias() = B.W.topLeftCorner(m, m).transpose() * x;
+    const int mn = m - r;
+    if (mn > 0 && addsRank(xw.tail(mn).norm(), max_norm, threshold)) {
+      // A dependent row reaches into f: a reflection on the N rows (W's N
+      // columns) gathers x_N into one row, which becomes the first L row with
+      // f as the block's first column: [[beta, 0], [x_L, L]] is lower triangular.
+      double tau = 0, beta = 0;
+      auto essential = ws.hh_essential.head(mn - 1);
+      xw.tail(mn).makeHouseholder(essential, tau, beta);
+      B.W.block(0, r, m, mn).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+      auto tmp = ws.hh_work.head(m);
+      tmp = B.W.col(r).head(m);
+      for (int j = r; j > 0; --j) B.W.col(j).head(m) = B.W.col(j - 1).head(m);
+      B.W.col(0).head(m) = tmp;
+      for (int i = r; i >= 1; --i) {
+        for (int j = i; j >= 1; --j) B.L(i, j) = B.L(i - 1, j - 1);
+        B.L(i, 0) = xw[i - 1];
+      }
+      B.L(0, 0) = beta;
+      B.r = r + 1;
+      return;  // the later blocks keep their columns
+    }
+    // The block does not need f (x_N below the rank threshold is dropped, as
+    // in factorize): plane rotations move f to the block's right end, zeroing
+    // x_L while L stays lower triangular (column j mixes only with f, whose
+    // entries above row j are already zero).
+    auto xl = xw.head(r);
+    for (int j = 0; j < r; ++j) {
+      const double a = B.L(j, j), e = xl[j];
+      const double rho = e == 0.0 ? 1.0 : planeNorm(a, e);
+      const double c = e == 0.0 ? 1.0 : a / rho, s = e == 0.0 ? 0.0 : e / rho;
+      for (int i = j; i < r; ++i) {
+        const double lij = B.L(i, j), xi = xl[i];
+        B.L(i, j) = c * lij + s * xi;
+        xl[i] = -s * lij + c * xi;
+      }
+      // Physical columns: f + j holds f, f + j + 1 holds the block's column j.
+      double* yfree = ws.Y.col(f + j).data();
+      double* ycol = ws.Y.col(f + j + 1).data();
+      for (int i = 0; i < ws.n; ++i) {
+        const double yb = ycol[i], yz = yfree[i];
+        yfree[i] = c * yb + s * yz;
+        ycol[i] = -s * yb + c * yz;
+      }
+    }
+    f += r;
+  }
+  // No block took it: f joins the free columns (the last block ends at f).
 }
 
 void rebuildBlocks(Workspace& ws, int first, int last, double threshold) {

@@ -34,6 +34,14 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double rank_threshold
 /// (O(m r^2 + n r^2)); earlier blocks are untouched. Blocks after b become invalid.
 void removeRow(Workspace& ws, int b, int pos, double rank_threshold);
 
+/// After removeRow lowered block b's rank by one, Y's column blockEnd(b) is
+/// orthogonal to the rows of blocks <= b. Blocks b+1..last are updated for it
+/// instead of being refactorised (O(n r + m^2) per block): the first block
+/// whose dependent rows reach into the column takes it as its first column
+/// and one of those rows as its first L row; a block that does not need it
+/// passes it on by plane rotations; otherwise it joins the free columns.
+void passFreedColumn(Workspace& ws, int b, int last, double rank_threshold);
+
 /// Rebuilds blocks first..last from scratch, each starting where the previous ends.
 void rebuildBlocks(Workspace& ws, int first, int last, double rank_threshold);
 

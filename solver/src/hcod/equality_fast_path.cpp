@@ -25,7 +25,7 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
     if (L.rows() == 0) continue;
-    M.middleRows(ws.level_offset[k], L.rows()) = L.A;
+    M.middleRows(ws.level_offset[k], L.rows()) = ws.A.middleRows(ws.level_offset[k], L.rows());
     ws.eq_b.segment(ws.level_offset[k], L.rows()) = L.lb;
   }
   ws.eq_y.setZero();

@@ -25,6 +25,7 @@ bool Workspace::resize(const Problem& p) {
   }
   const int total = level_offset[L];
   rows.assign(total, RowInfo{});
+  A.resize(std::max(total, 1), n);
 
   identity_coef.assign(L, 0.0);
   identity_target.resize(L);
@@ -101,7 +102,7 @@ bool Workspace::resize(const Problem& p) {
 double Workspace::rowDot(int gi, const Eigen::VectorXd& x) const {
   const RowInfo& r = rows[gi];
   if (r.bound_var >= 0) return r.bound_coef * x[r.bound_var];
-  return problem->levels[r.level].A.row(r.row).dot(x);
+  return A.row(gi).dot(x);
 }
 
 void Workspace::addRowTo(int gi, double alpha, Eigen::VectorXd& out) const {
@@ -110,7 +111,7 @@ void Workspace::addRowTo(int gi, double alpha, Eigen::VectorXd& out) const {
     out[r.bound_var] += alpha * r.bound_coef;
     return;
   }
-  out.noalias() += alpha * problem->levels[r.level].A.row(r.row).transpose();
+  out.noalias() += alpha * A.row(gi).transpose();
 }
 
 void Workspace::rowCoordinates(int gi, int c0, RowRef out) const {
@@ -120,7 +121,7 @@ void Workspace::rowCoordinates(int gi, int c0, RowRef out) const {
     out = r.bound_coef * Y.row(r.bound_var).tail(nf);
     return;
   }
-  out.noalias() = problem->levels[r.level].A.row(r.row) * Y.rightCols(nf);
+  out.noalias() = A.row(gi) * Y.rightCols(nf);
 }
 
 }  // namespace hqp::detail

@@ -70,6 +70,10 @@ class Workspace {
   std::vector<int> level_rows;     ///< layout the buffers were sized for
   std::vector<RowInfo> rows;
   const Problem* problem = nullptr;
+  /// Every row of the problem, stacked level after level, row-major (copied by
+  /// each solve): the search reads rows, and a column-major A makes each row a
+  /// strided access.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A;
 
   /// Per level: c when the level is c I u = t (all variables, equalities), else 0;
   /// and t in variable order.

@@ -1,0 +1,143 @@
+// Time warm start, first try (paper Sec. XI; IJRR 2014 Sec. 5): along a smooth
+// trajectory the optimal active set rarely changes from one control step to
+// the next. The remembered active set of every stage is decomposed at once and
+// its solution certified stage by stage with the very tests that end a stage
+// of the search (primal feasibility of the inactive rows, sign of the
+// multipliers, eq. 38-39). When every stage passes, the solve costs one HCOD
+// and one back-substitution per stage, and no active-set iteration. At the
+// first stage that fails, the stages above it are kept (decomposition and
+// point) and the search resumes there with the remembered rows as its guess.
+#include <chrono>
+#include <algorithm>
+#include <cmath>
+
+#include "active_search.hpp"
+#include "decomposition.hpp"
+
+namespace hqp::detail {
+namespace {
+using Clock = std::chrono::steady_clock;
+double usSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+}  // namespace
+
+bool ActiveSearch::loadRemembered(int b, int max_level) {
+  Block& B = ws_.blocks[b];
+  for (const RememberedRow& m : ws_.memory[b]) {
+    if (m.level > max_level) continue;
+    const int g = findRow(m.level, m.id);
+    if (g < 0) continue;  // the row left the problem: the replay is still a valid guess
+    RowInfo& r = ws_.rows[g];
+    if (r.block >= 0 || r.equality) continue;
+    if ((m.side < 0 && r.lb == -kInf) || (m.side > 0 && r.ub == kInf)) continue;
+    if (B.m() >= static_cast<int>(B.rows.capacity())) return false;  // would allocate
+    r.side = m.side;
+    r.block = b;
+    B.rows.push_back(g);
+  }
+  return true;
+}
+
+int ActiveSearch::firstInfeasibleLevel(int levels) const {
+  // Own rows (block 2k+1) may keep a slack; rows outside the active set and
+  // hard rows of pre blocks (2k) must hold: a dependent hard row is not
+  // enforced by the decomposition, only by the point that activated it.
+  const double tol = opt_.feasibility_tolerance;
+  const int end = ws_.level_offset[levels];
+  for (int g = 0; g < end; ++g) {
+    const RowInfo& r = ws_.rows[g];
+    if (r.block >= 0 && r.block % 2 == 1 && r.block < 2 * ws_.levels) continue;
+    const double au = ws_.rowDot(g, ws_.u);
+    if (au < r.lb - tol * (1 + std::abs(r.lb)) || au > r.ub + tol * (1 + std::abs(r.ub))) return r.level;
+  }
+  return levels;
+}
+
+void ActiveSearch::clearBlocksFrom(int first) {
+  for (int b = first; b < static_cast<int>(ws_.blocks.size()); ++b) {
+    Block& B = ws_.blocks[b];
+    for (int g : B.rows) ws_.rows[g].block = -1;
+    B.rows.clear();
+    B.r = 0;
+    B.c0 = 0;
+  }
+}
+
+int ActiveSearch::replayRemembered() {
+  const auto t0 = Clock::now();
+  const int p = ws_.levels;
+  // Own blocks: the level's equalities (always active) and its remembered
+  // inequality rows; pre blocks: the remembered hard rows of higher levels.
+  bool loaded = true;
+  for (int k = 0; k < p && loaded; ++k) {
+    loaded = loaded && loadRemembered(preBlock(k), k - 1);
+    Block& own = ws_.blocks[ownBlock(k)];
+    for (int g = ws_.level_offset[k]; g < ws_.level_offset[k + 1]; ++g) {
+      RowInfo& r = ws_.rows[g];
+      if (!r.equality) continue;
+      r.side = 0;
+      r.block = ownBlock(k);
+      own.rows.push_back(g);
+    }
+    loaded = loaded && loadRemembered(ownBlock(k), k);
+  }
+  loaded = loaded && loadRemembered(preBlock(p), p - 1);
+  const int last_block = preBlock(p);
+  if (loaded) rebuildBlocks(ws_, 0, last_block, opt_.rank_threshold);
+  ws_.t_decomposition += usSince(t0);
+
+  const auto t1 = Clock::now();
+  const int stages = has_inequalities_ ? p + 1 : p;
+  if (!loaded) {
+    clearBlocksFrom(0);
+    ws_.t_warm += usSince(t1);
+    return 0;
+  }
+  // The stages are replayed in order (eq. 31, block by block). Stage k is
+  // certified when its multipliers have the right signs (eq. 38-39, the test
+  // that ends a stage of the search); the whole set is optimal when, besides,
+  // the final point keeps every row outside the own blocks (inactive rows, and
+  // hard rows of pre blocks: a dependent hard row is held by the point that
+  // activated it, not by the decomposition).
+  int certified = 0;
+  for (; certified < stages; ++certified) {
+    const int k = certified;
+    current_level_ = k;
+    const bool final_stage = (k == p);
+    const int own = final_stage ? -1 : ownBlock(k);
+    const int last = final_stage ? preBlock(p) : own;
+    computeTarget(preBlock(k), last);
+    ws_.u = ws_.ustar;
+    bool flip = false;
+    if (wrongSignMultiplier(own, final_stage ? last : own - 1, flip) >= 0) break;
+    if (!final_stage) ws_.level_lambda_valid[k] = 0;
+  }
+  ++ws_.iterations;
+  if (certified == stages && firstInfeasibleLevel(p) == p) {
+    ws_.t_warm += usSince(t1);
+    return stages;
+  }
+  // Otherwise the longest prefix of certified stages whose point u_k keeps the
+  // rows of levels <= k is kept: u_k is then optimal for levels 0..k at once,
+  // a valid start for the search of stage k + 1. (A level's point is not
+  // unique: an infeasible u_k does not condemn the stages below it.)
+  int resume = 0;
+  ws_.u.setZero();
+  ws_.d.setZero();  // u of the kept prefix
+  for (int k = 0; k < std::min(certified, p); ++k) {
+    computeTarget(preBlock(k), ownBlock(k));
+    ws_.u = ws_.ustar;
+    if (firstInfeasibleLevel(k + 1) == k + 1) {
+      resume = k + 1;
+      ws_.d = ws_.u;
+    }
+  }
+  ws_.u = ws_.d;
+  clearBlocksFrom(preBlock(resume));
+  for (int k = resume; k < p; ++k) ws_.level_lambda_valid[k] = 0;
+  ws_.t_warm += usSince(t1);
+  return resume;
+}
+
+}  // namespace hqp::detail
