@@ -37,16 +37,14 @@ add_test(NAME integration.two_hosts_multicast
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_two_hosts.sh multicast 106 ${HQP_IT_BINS})
 add_test(NAME integration.two_hosts_discovery_server
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_two_hosts.sh server 107 ${HQP_IT_BINS})
+add_test(NAME integration.two_hosts_discovery_server_env
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_two_hosts.sh server_env 110 ${HQP_IT_BINS})
 add_test(NAME integration.inspect_tshark
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_inspect_tshark.sh 108 ${HQP_IT_BINS})
 set_tests_properties(integration.two_hosts_multicast integration.two_hosts_discovery_server
-                     integration.inspect_tshark PROPERTIES
+                     integration.two_hosts_discovery_server_env integration.inspect_tshark PROPERTIES
   ENVIRONMENT "${HQP_IT_ENV}" LABELS "dds;integration" RUN_SERIAL TRUE TIMEOUT 180
   SKIP_RETURN_CODE 77)
-# KNOWN FAILURE: with the discovery server, the clients in the server's own
-# namespace never match (the other host's do). Disabled until fixed; see the
-# issue note and docs/deployment.md.
-set_tests_properties(integration.two_hosts_discovery_server PROPERTIES DISABLED TRUE)
 
 # Cyclone DDS reader of a Fast DDS topic: built only when Debian's cyclonedds-dev is installed.
 find_package(CycloneDDS QUIET CONFIG)

@@ -4,16 +4,20 @@
 # in the root namespace changes). Host A (robot): robot_state + collision; host B (controller):
 # hqp_solver. UDP only (SHM does not cross namespaces), bound to the veth address by a profile
 # file written here. Discovery: multicast (mode "multicast") or a Fast DDS discovery server on
-# host A (mode "server": fast-discovery-server -i 0, every participant a CLIENT by its XML profile).
+# host A, started by launch_scripts/discovery_server.sh (UDP whitelisted to A's veth address), with
+# every participant a CLIENT by its XML profile (mode "server") or by ROS_DISCOVERY_SERVER
+# (mode "server_env", the profile's discovery stays SIMPLE).
 # Passes when host A records commands answering its states with no hold (so states went A->B,
 # collision blocks A->B, commands B->A), and a target sent from B moves the hand.
-# usage: test_two_hosts.sh multicast|server DOMAIN robot_state collision hqp_solver hqp-record
-#                          hqp-target hqp-topic hqp-test-pub
+# usage: test_two_hosts.sh multicast|server|server_env DOMAIN robot_state collision hqp_solver
+#                          hqp-record hqp-target hqp-topic hqp-test-pub
 # Exit 77 (ctest SKIP) when network namespaces cannot be created here.
 set -uo pipefail
 mode="$1" domain="$2" robot_state="$3" collision="$4" solver="$5" record="$6" target="$7"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-cfg="$here/../../components/config"
+root="$(cd "$here/../.." && pwd)"
+cfg="$root/components/config"
+case "$mode" in multicast|server|server_env) ;; *) echo "FAIL: unknown mode $mode"; exit 2 ;; esac
 
 id=$(( $$ % 250 + 1 ))
 nsa="hqp_it_a_$$" nsb="hqp_it_b_$$"
@@ -30,6 +34,11 @@ cleanup() {
     kill -KILL "$p" 2>/dev/null
   done
   wait 2>/dev/null
+  # Anything still running inside the test's namespaces was started by this test (e.g. a server
+  # whose wrapper was SIGKILLed): a namespace lives on while a process holds it.
+  for ns in "$nsa" "$nsb"; do
+    for p in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$p" 2>/dev/null; done
+  done
   ip netns del "$nsa" 2>/dev/null
   ip netns del "$nsb" 2>/dev/null
   fastdds shm clean >/dev/null 2>&1 || true
@@ -47,11 +56,25 @@ ip -n "$nsa" link add "$va" type veth peer name "$vb" netns "$nsb" || { echo "FA
 ip -n "$nsa" addr add "$ipa/30" dev "$va"
 ip -n "$nsb" addr add "$ipb/30" dev "$vb"
 for ns in "$nsa" "$nsb"; do ip -n "$ns" link set lo up; done
-ip -n "$nsa" link set "$va" up multicast on
-ip -n "$nsb" link set "$vb" up multicast on
-ip -n "$nsa" route add 224.0.0.0/4 dev "$va"
-ip -n "$nsb" route add 224.0.0.0/4 dev "$vb"
-ip -n "$nsa" link show "$va" | grep -q "state UP\|LOWER_UP" || { echo "FAIL: veth not up"; ip -n "$nsa" link show; exit 1; }
+if [ "$mode" = multicast ]; then
+  ip -n "$nsa" link set "$va" up multicast on
+  ip -n "$nsb" link set "$vb" up multicast on
+  ip -n "$nsa" route add 224.0.0.0/4 dev "$va"
+  ip -n "$nsb" route add 224.0.0.0/4 dev "$vb"
+else
+  # A network without multicast: no multicast flag, no multicast route, so discovery can only
+  # go through the server.
+  ip -n "$nsa" link set "$va" up multicast off
+  ip -n "$nsb" link set "$vb" up multicast off
+fi
+# Wait (with a timeout) for the link to be up on both ends and for lo to be up: a fresh
+# namespace's lo is down, and traffic between two processes of one host to the host's own veth
+# address goes through lo.
+link_up() { ip -n "$1" link show "$2" | grep -q "LOWER_UP"; }
+for _ in $(seq 50); do link_up "$nsa" "$va" && link_up "$nsb" "$vb" && link_up "$nsa" lo && link_up "$nsb" lo && break; sleep 0.1; done
+for l in "$nsa:$va" "$nsb:$vb" "$nsa:lo" "$nsb:lo"; do
+  link_up "${l%%:*}" "${l#*:}" || { echo "FAIL: ${l#*:} not up in ${l%%:*}"; ip -n "${l%%:*}" link show; exit 1; }
+done
 
 # One profile per host: UDPv4 bound to the host's veth address (hqp_dds_common refuses a UDP
 # transport without whitelist). Same discovery timing as components/config/dds_profiles.xml.
@@ -65,6 +88,7 @@ participant() {
   local client=""
   if [ "$mode" = server ]; then
     # A CLIENT of the discovery server on host A (server id 0: GUID prefix 44.53.00.5f...).
+    # (mode server_env: SIMPLE here, Fast DDS makes it a CLIENT of ROS_DISCOVERY_SERVER.)
     client="<discoveryProtocol>CLIENT</discoveryProtocol><discoveryServersList>
           <RemoteServer prefix=\"44.53.00.5f.45.50.52.4f.53.49.4d.41\"><metatrafficUnicastLocatorList><locator>
             <udpv4><address>$ipa</address><port>11811</port></udpv4></locator></metatrafficUnicastLocatorList></RemoteServer>
@@ -94,9 +118,14 @@ $(participant hqp_veth_b)
 EOF
 
 export HQP_DDS_PROFILES_FILE="$tmp/veth_profiles.xml" HQP_DOMAIN_ID="$domain" HQP_NAMESPACE="two_hosts_$$"
-if [ "$mode" = server ]; then
-  ip netns exec "$nsa" fast-discovery-server -i 0 -l "$ipa" -p 11811 >"$tmp/discovery_server.log" 2>&1 &
+if [ "$mode" != multicast ]; then
+  # The server's UDP must be whitelisted to $ipa like its clients' (launch_scripts/discovery_server.sh):
+  # a server with the builtin transports (`fast-discovery-server -i 0 -l $ipa`) sends its replies to
+  # the clients of its own host to 127.0.0.1, where clients bound to $ipa never receive them.
+  ip netns exec "$nsa" bash "$root/launch_scripts/discovery_server.sh" --address "$ipa" --port 11811 --id 0 \
+    >"$tmp/discovery_server.log" 2>&1 &
   pids+=($!)
+  [ "$mode" = server_env ] && export ROS_DISCOVERY_SERVER="$ipa:11811"
 fi
 on_a() { local name="$1"; shift; HQP_DDS_PROFILE=hqp_veth_a ip netns exec "$nsa" "$@" >"$tmp/$name.log" 2>&1 & pids+=($!); }
 on_b() { local name="$1"; shift; HQP_DDS_PROFILE=hqp_veth_b ip netns exec "$nsb" "$@" >"$tmp/$name.log" 2>&1 & pids+=($!); }
@@ -104,6 +133,20 @@ on_b() { local name="$1"; shift; HQP_DDS_PROFILE=hqp_veth_b ip netns exec "$nsb"
 on_b hqp_solver "$solver" --stack "$cfg/talos_stack.json"
 on_a collision "$collision" --config "$cfg/collision_talos.json"
 on_a robot_state "$robot_state" --config "$cfg/robot_state_talos.json"
+# Wait (timeout 30 s) until the graph is matched end to end: robot_state on A tracks commands of
+# the solver on B, which sends none but holds until it has states from A and collision blocks
+# from A. Discovery takes 1-2 s here, longer with 2.9.1's missed first reply.
+wait_log() {  # wait_log FILE PATTERN TIMEOUT_S
+  local end=$(( $(date +%s) + $3 ))
+  until grep -q "$2" "$1" 2>/dev/null; do [ "$(date +%s)" -lt "$end" ] || return 1; sleep 0.1; done
+}
+t0=$(date +%s.%N) matched=1
+if wait_log "$tmp/robot_state.log" "tracking commands" 30; then
+  echo "graph matched across the hosts ($mode discovery) in $(python3 -c "import time; print(f'{time.time() - $t0:.1f}')") s"
+else
+  echo "FAIL: robot_state on A received no tracking command within 30 s (logs in $tmp)"
+  matched=0
+fi
 # Host A records 1000 commands and diagnostics (waits for discovery across the veth: <= 30 s).
 HQP_DDS_PROFILE=hqp_veth_a ip netns exec "$nsa" "$record" --output "$tmp/a.jsonl" \
   --topics joint_velocity_command,solver_diagnostics --max-samples 2000 --duration 30 2>"$tmp/record.log"
@@ -114,6 +157,7 @@ HQP_DDS_PROFILE=hqp_veth_b ip netns exec "$nsb" "$target" --task right_hand --po
 rc_t=$?
 
 fail=0
+[ $matched -eq 1 ] || fail=1
 [ $rc -eq 0 ] || { echo "FAIL: host A did not receive 2000 samples from host B's solver (logs in $tmp)"; fail=1; }
 [ $rc_t -eq 0 ] || { echo "FAIL: target not acknowledged (logs in $tmp)"; fail=1; }
 if [ $fail -eq 0 ]; then
