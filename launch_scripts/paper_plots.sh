@@ -11,22 +11,27 @@
 # and docs/figures/paper_numbers.json (the runs' summaries).
 #
 #   bash launch_scripts/paper_plots.sh [--build-dir DIR] [--data-dir DIR] [--plots-only] [--steps N]
+#                                      [--self-collision-only]
 #
 # --build-dir: where hqp-paper is (built if missing; default build). --data-dir: the runs' CSV
 # (default BUILD_DIR/paper). --plots-only: redraw from existing runs. --steps: shorten the paper run.
+# --self-collision-only: only the self-collision runs (~10 s), fig5 and their entries of
+# paper_numbers.json (the paper run with stage costs takes minutes).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD_DIR=$ROOT/build
 DATA_DIR=
 PLOTS_ONLY=0
 STEPS=
+SC_ONLY=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) BUILD_DIR=$(cd "$2" && pwd); shift 2 ;;
     --data-dir) DATA_DIR=$2; shift 2 ;;
     --plots-only) PLOTS_ONLY=1; shift ;;
     --steps) STEPS=$2; shift 2 ;;
-    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
+    --self-collision-only) SC_ONLY=1; shift ;;
+    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
     *) echo "paper_plots: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -44,8 +49,10 @@ if [ $PLOTS_ONLY -eq 0 ]; then
   fi
   extra=()
   [ -n "$STEPS" ] && extra=(--steps "$STEPS")
-  echo "paper_plots: paper scenario (warm start, per-stage costs, equality-only comparison)"
-  "$RUNNER" --scenario "$CFG/paper_scenario.json" --out "$DATA_DIR/main" --stage-costs --equality-costs --quiet "${extra[@]}"
+  if [ $SC_ONLY -eq 0 ]; then
+    echo "paper_plots: paper scenario (warm start, per-stage costs, equality-only comparison)"
+    "$RUNNER" --scenario "$CFG/paper_scenario.json" --out "$DATA_DIR/main" --stage-costs --equality-costs --quiet "${extra[@]}"
+  fi
   echo "paper_plots: self-collision variant, above and below reaching"
   "$RUNNER" --scenario "$CFG/paper_selfcollision_scenario.json" --out "$DATA_DIR/coll_above" --quiet
   "$RUNNER" --scenario "$CFG/paper_selfcollision_below_scenario.json" --out "$DATA_DIR/coll_below" --quiet
@@ -57,11 +64,12 @@ B=$DATA_DIR/coll_below/steps.csv
 # Column number of a header name in a CSV.
 col() { head -1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
 need() { local c; c=$(col "$1" "$2"); [ -n "$c" ] || { echo "paper_plots: no column $2 in $1" >&2; exit 1; }; echo "$c"; }
-SWITCH=$(jq '[.targets[].step | select(. > 0)] | min // 0' "$CFG/paper_scenario.json")
 DS=$(jq '.self_collision.d_s' "$CFG/paper_selfcollision_scenario.json")
-K=$(head -1 "$M" | tr ',' '\n' | grep -c '^c_warm_' || true)
-
 common="set terminal pngcairo size 900,480 font 'Sans,10'; set datafile separator ','; set grid; set key top right"
+
+if [ $SC_ONLY -eq 0 ]; then
+SWITCH=$(jq '[.targets[].step | select(. > 0)] | min // 0' "$CFG/paper_scenario.json")
+K=$(head -1 "$M" | tr ',' '\n' | grep -c '^c_warm_' || true)
 
 # Fig. 1: cost per stack stage.
 gnuplot <<EOF
@@ -152,6 +160,8 @@ plot '$M' every ::1 using $T:(f(\$$EH)) with lines lw 2 lc rgb '#d62728' title '
      '' every ::1 using $T:(f(\$$EC)) with lines lw 1.5 lc rgb '#1f77b4' title 'CoM'
 EOF
 
+fi  # SC_ONLY
+
 # Fig. 5: self-collision variant.
 TA=$(need "$A" t); DA=$(need "$A" dmin_watch); HA=$(need "$A" e_right_hand)
 TB=$(need "$B" t); DB=$(need "$B" dmin_watch); HB=$(need "$B" e_right_hand)
@@ -176,9 +186,16 @@ plot '$A' every ::1 using $TA:$HA with lines lw 2 lc rgb '#2ca02c' title 'above'
 unset multiplot
 EOF
 
-jq -n --slurpfile m "$DATA_DIR/main/summary.json" --slurpfile a "$DATA_DIR/coll_above/summary.json" \
-      --slurpfile b "$DATA_DIR/coll_below/summary.json" \
-      '{paper: $m[0], self_collision_above: $a[0], self_collision_below: $b[0]}' \
-  | sed "s|$ROOT/||g" > "$FIG/paper_numbers.json"
-cp "$DATA_DIR/main/fig1.dat" "$FIG/fig1.dat"
+if [ $SC_ONLY -eq 0 ]; then
+  jq -n --slurpfile m "$DATA_DIR/main/summary.json" --slurpfile a "$DATA_DIR/coll_above/summary.json" \
+        --slurpfile b "$DATA_DIR/coll_below/summary.json" \
+        '{paper: $m[0], self_collision_above: $a[0], self_collision_below: $b[0]}' \
+    | sed "s|$ROOT/||g" > "$FIG/paper_numbers.json"
+  cp "$DATA_DIR/main/fig1.dat" "$FIG/fig1.dat"
+else  # keep the paper run's entry, replace the self-collision ones
+  jq --slurpfile a "$DATA_DIR/coll_above/summary.json" --slurpfile b "$DATA_DIR/coll_below/summary.json" \
+     '.self_collision_above = $a[0] | .self_collision_below = $b[0]' "$FIG/paper_numbers.json" \
+    | sed "s|$ROOT/||g" > "$FIG/paper_numbers.json.tmp"
+  mv "$FIG/paper_numbers.json.tmp" "$FIG/paper_numbers.json"
+fi
 ls -l "$FIG"

@@ -155,7 +155,9 @@ Scenario loadScenario(const std::string& path) {
   }
   if (j.contains("self_collision")) {
     const json& c = j["self_collision"];
-    checkKeys(c, {"comment", "task", "d_i", "d_s", "xi", "log_margin", "watch", "exclude_within"}, path, "self_collision");
+    checkKeys(c, {"comment", "task", "d_i", "d_s", "xi", "log_margin", "watch", "exclude_within", "damper_rows",
+                  "max_rows_per_pair"},
+              path, "self_collision");
     s.collision.enabled = true;
     if (c.contains("task")) s.collision.task = c["task"].get<std::string>();
     if (c.contains("d_i")) s.collision.params.d_i = c["d_i"].get<double>();
@@ -165,6 +167,15 @@ Scenario loadScenario(const std::string& path) {
     if (c.contains("watch")) s.collision.watch = c["watch"].get<std::vector<std::string>>();
     if (c.contains("exclude_within"))
       s.collision.exclude_within = c["exclude_within"].get<std::vector<std::string>>();
+    if (c.contains("damper_rows")) {
+      const std::string rows = c["damper_rows"].get<std::string>();
+      if (rows != "plane" && rows != "witness")
+        fail(path, "self_collision field 'damper_rows'", "expected \"plane\" or \"witness\"");
+      s.collision.plane_rows = rows == "plane";
+    }
+    if (c.contains("max_rows_per_pair")) s.collision.plane.max_rows_per_pair = c["max_rows_per_pair"].get<int>();
+    if (s.collision.plane.max_rows_per_pair < 1)
+      fail(path, "self_collision field 'max_rows_per_pair'", "must be >= 1");
     if (!(s.collision.params.d_s < s.collision.params.d_i)) fail(path, "self_collision", "needs d_s < d_i");
   }
   return s;
@@ -212,6 +223,7 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
   std::vector<char> watched;
   Eigen::MatrixXd damper_A;
   Eigen::VectorXd damper_lb;
+  std::vector<geometry::PlaneRowInfo> damper_info;
   controller::ExternalBlock block;
   controller::ExternalInput input;
   input.slots.assign(c.externals().size(), nullptr);
@@ -235,8 +247,11 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
     for (const auto& p : coll->pairs)
       watched.push_back(startsWithAny(coll->bodies[static_cast<size_t>(p.first)].name, scenario.collision.watch) ||
                         startsWithAny(coll->bodies[static_cast<size_t>(p.second)].name, scenario.collision.watch));
-    damper_A.setZero(static_cast<Eigen::Index>(coll->pairs.size()), nv);
-    damper_lb.setZero(static_cast<Eigen::Index>(coll->pairs.size()));
+    const int per_pair = scenario.collision.plane_rows ? std::max(1, scenario.collision.plane.max_rows_per_pair) : 1;
+    const Eigen::Index capacity = static_cast<Eigen::Index>(coll->pairs.size()) * per_pair;
+    damper_A.setZero(capacity, nv);
+    damper_lb.setZero(capacity);
+    damper_info.resize(static_cast<size_t>(capacity));
     block.id = slot >= 0 ? c.externals()[static_cast<size_t>(slot)].id : scenario.collision.task;
     block.cols = nv;
   }
@@ -295,7 +310,12 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
         rec.min_distance = std::min(rec.min_distance, d.distance);
         if (watched[static_cast<size_t>(d.pair)]) rec.min_distance_watch = std::min(rec.min_distance_watch, d.distance);
       }
-      const int rows = geometry::fillDamperRows(*cdata, dp, damper_A, damper_lb);
+      // Supporting-plane rows (several per pair where the closest features are not unique,
+      // geometry/distance.hpp), or the single witness row per pair (damper_rows "witness").
+      const int rows = scenario.collision.plane_rows
+                           ? geometry::fillPlaneDamperRows(model, *gdata, *coll, *cdata, dp, scenario.collision.plane,
+                                                           damper_A, damper_lb, damper_info.data())
+                           : geometry::fillDamperRows(*cdata, dp, damper_A, damper_lb);
       rec.collision_rows = rows;
       block.rows = rows;
       block.J.resize(static_cast<size_t>(rows) * static_cast<size_t>(nv));
@@ -307,13 +327,26 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
           block.J[static_cast<size_t>(r * nv + col)] = damper_A(r, w2m[static_cast<size_t>(col)]);
         block.lb[static_cast<size_t>(r)] = damper_lb[r];
       }
-      int r = 0;  // names in fillDamperRows' order (as the collision process)
-      for (int i = 0; i < cdata->num_active && r < rows; ++i) {
-        const geometry::PairDistance& d = cdata->distances[static_cast<size_t>(i)];
-        if (d.distance > dp.d_i) continue;
-        const auto& pair = coll->pairs[static_cast<size_t>(d.pair)];
-        block.row_names[static_cast<size_t>(r++)] =
-            coll->bodies[static_cast<size_t>(pair.first)].name + "|" + coll->bodies[static_cast<size_t>(pair.second)].name;
+      // Row names (stable across steps, for the time warm start): "body1|body2", and for a plane
+      // row the guest vertex, "body1|body2:<1|2>v<vertex>".
+      auto pairName = [&](int distance_index) {
+        const int k = cdata->distances[static_cast<size_t>(distance_index)].pair;
+        const auto& pair = coll->pairs[static_cast<size_t>(k)];
+        return coll->bodies[static_cast<size_t>(pair.first)].name + "|" +
+               coll->bodies[static_cast<size_t>(pair.second)].name;
+      };
+      if (scenario.collision.plane_rows) {
+        for (int r = 0; r < rows; ++r) {
+          const geometry::PlaneRowInfo& in = damper_info[static_cast<size_t>(r)];
+          block.row_names[static_cast<size_t>(r)] =
+              pairName(in.distance) +
+              (in.guest == 0 ? std::string() : ":" + std::to_string(in.guest) + "v" + std::to_string(in.vertex));
+        }
+      } else {
+        int r = 0;  // names in fillDamperRows' order (as the collision process)
+        for (int i = 0; i < cdata->num_active && r < rows; ++i)
+          if (cdata->distances[static_cast<size_t>(i)].distance <= dp.d_i)
+            block.row_names[static_cast<size_t>(r++)] = pairName(i);
       }
       if (slot >= 0) input.slots[static_cast<size_t>(slot)] = &block;
     }

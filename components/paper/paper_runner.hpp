@@ -13,7 +13,8 @@
 //    "targets": [{"step": 0, "task": "right_hand", "position": [x,y,z], "quaternion": [x,y,z,w]}, ...],
 //    "self_collision": {"task": "self_collision", "d_i": 0.05, "d_s": 0.005, "xi": 1.0,
 //                       "log_margin": 0.3, "watch": ["arm_right", "gripper_right", "wrist_right"],
-//                       "exclude_within": ["gripper_right", "gripper_left"]}}
+//                       "exclude_within": ["gripper_right", "gripper_left"],
+//                       "damper_rows": "plane", "max_rows_per_pair": 4}}
 // "self_collision" (optional): the damper rows of the SRDF-filtered self pairs closer than d_i
 // are the block of the stack's external task `task` (its level is the stack's choice); the
 // minimum distance over all pairs, and over the pairs with a body whose name starts with a
@@ -47,6 +48,12 @@ struct CollisionSpec {
   // Pairs left out (no damper row, not logged): both bodies on the same joint (constant distance,
   // J_d = 0), and pairs whose two bodies start with the same one of these prefixes.
   std::vector<std::string> exclude_within = {"gripper_right", "gripper_left"};
+  // Damper rows: true ("damper_rows": "plane", default) one row per guest vertex near the
+  // supporting plane of the pair (geometry::fillPlaneDamperRows: keeps d >= d_s where the closest
+  // features are not unique); false ("witness") the single J_d row per pair (fillDamperRows), which
+  // let the arm reach 3.0 mm for d_s = 5 mm (docs/paper-reproduction.md).
+  bool plane_rows = true;
+  geometry::PlaneDamperOptions plane;  // "max_rows_per_pair"
 };
 
 struct Scenario {

@@ -2,6 +2,8 @@
 // support functions) and distance Jacobians.
 #include "hqp/geometry/distance.hpp"
 
+#include <algorithm>
+
 #include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -115,6 +117,10 @@ CollisionData::CollisionData(const Model& model, const CollisionModel& collision
       support_seed(collision.bodies.size(), 0),
       J_tmp(Eigen::Matrix3Xd::Zero(3, model.nv)) {
   for (auto& d : distances) d.J_d = Eigen::RowVectorXd::Zero(model.nv);
+  size_t max_vertices = 8;  // a box's corners
+  for (const CollisionBody& b : collision.bodies)
+    if (b.hull_graph) max_vertices = std::max(max_vertices, b.hull_graph->vertices.size());
+  plane_candidates.reserve(max_vertices);
   request.enable_nearest_points = true;
   request.enable_signed_distance = true;
   request.gjk_solver_type = fcl::GST_LIBCCD;
@@ -203,6 +209,112 @@ int computeDistances(const Model& model, const Data& data, const CollisionModel&
 
 double damperLowerBound(const PairDistance& distance, const DamperParams& p) {
   return -p.xi * (distance.distance - p.d_s) / (p.d_i - p.d_s);
+}
+
+namespace {
+
+/// Number of vertices of a polytope body (hull or box; 0 for round shapes) and vertex i in W.
+int vertexCount(const CollisionBody& b) {
+  if (b.shape.type == ShapeType::kConvex && b.hull_graph) return static_cast<int>(b.hull_graph->vertices.size());
+  return b.shape.type == ShapeType::kBox ? 8 : 0;
+}
+
+Eigen::Vector3d vertexW(const CollisionBody& b, const Eigen::Isometry3d& X_WG, int i) {
+  if (b.shape.type == ShapeType::kConvex) return X_WG * b.hull_graph->vertices[static_cast<size_t>(i)];
+  const Eigen::Vector3d c((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5);
+  return X_WG * Eigen::Vector3d(c.cwiseProduct(b.shape.box_size));
+}
+
+/// b's closest feature: its vertices within tol of the plane through p with normal m (b on the
+/// side m.x >= m.p). size: 1 vertex, 2 edge, 3 or more face (1 for a round body); extent: the
+/// farthest of them from p.
+struct Feature {
+  int size = 1;
+  double extent = 0.0;
+};
+Feature closestFeature(const CollisionBody& b, const Eigen::Isometry3d& X_WG, const Eigen::Vector3d& m,
+                       const Eigen::Vector3d& p, double tol) {
+  const int nvtx = vertexCount(b);
+  if (nvtx == 0) return {};
+  const double h = m.dot(p);
+  Feature f{0, 0.0};
+  for (int i = 0; i < nvtx; ++i) {
+    const Eigen::Vector3d v = vertexW(b, X_WG, i);
+    if (m.dot(v) - h > tol) continue;
+    ++f.size;
+    f.extent = std::max(f.extent, (v - p).norm());
+  }
+  f.size = std::max(f.size, 1);
+  return f;
+}
+
+}  // namespace
+
+int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionModel& collision, CollisionData& cdata,
+                        const DamperParams& params, const PlaneDamperOptions& options, Eigen::Ref<Eigen::MatrixXd> A,
+                        Eigen::Ref<Eigen::VectorXd> lb, PlaneRowInfo* info) {
+  const int capacity = static_cast<int>(std::min(A.rows(), lb.size()));
+  int rows = 0;
+  for (int k = 0; k < cdata.num_active && rows < capacity; ++k) {
+    const PairDistance& d = cdata.distances[static_cast<size_t>(k)];
+    if (d.distance > params.d_i) continue;
+    const int i1 = collision.pairs[static_cast<size_t>(d.pair)].first;
+    const int i2 = collision.pairs[static_cast<size_t>(d.pair)].second;
+    const CollisionBody& b1 = collision.bodies[static_cast<size_t>(i1)];
+    const CollisionBody& b2 = collision.bodies[static_cast<size_t>(i2)];
+    const Eigen::Isometry3d& X1 = cdata.X_WG[static_cast<size_t>(i1)];
+    const Eigen::Isometry3d& X2 = cdata.X_WG[static_cast<size_t>(i2)];
+    // n points from body 2 to body 1: body 1 lies on n.x >= n.p1, body 2 on n.y <= n.p2.
+    // The host carries the plane: the body with the higher-dimensional closest feature (a face
+    // against an edge), or of two faces (edges) the larger one. The bound is tight to first order
+    // when the guest's closest vertices lie over the host's feature; otherwise only conservative.
+    const Feature f1 = closestFeature(b1, X1, d.n_W, d.p_W1, options.feature_tolerance);
+    const Feature f2 = closestFeature(b2, X2, -d.n_W, d.p_W2, options.feature_tolerance);
+    const int dim1 = std::min(f1.size, 3), dim2 = std::min(f2.size, 3);
+    const bool host1 = dim1 != dim2 ? dim1 > dim2 : f1.extent >= f2.extent;
+    const CollisionBody& guest = host1 ? b2 : b1;
+    const Eigen::Isometry3d& Xg = host1 ? X2 : X1;
+    const int nvtx = vertexCount(guest);
+    if (nvtx == 0 || d.distance <= 0.0) {
+      // Round guest (smooth distance), or in penetration (the supporting plane is not defined):
+      // the witness row.
+      A.row(rows) = d.J_d;
+      lb[rows] = damperLowerBound(d, params);
+      if (info) info[rows] = PlaneRowInfo{k, 0, -1};
+      ++rows;
+      continue;
+    }
+    // Gap of each guest vertex to the host's supporting plane, in the direction of the guest.
+    const Eigen::Vector3d m = host1 ? Eigen::Vector3d(-d.n_W) : d.n_W;  // host -> guest
+    const Eigen::Vector3d& p_host = host1 ? d.p_W1 : d.p_W2;
+    auto& cand = cdata.plane_candidates;
+    cand.clear();
+    for (int i = 0; i < nvtx; ++i) {
+      const double g = m.dot(vertexW(guest, Xg, i) - p_host);
+      if (g <= params.d_i) cand.emplace_back(g, i);
+    }
+    if (cand.empty()) {  // cannot happen beyond rounding (the witness vertex has g = d <= d_i)
+      A.row(rows) = d.J_d;
+      lb[rows] = damperLowerBound(d, params);
+      if (info) info[rows] = PlaneRowInfo{k, 0, -1};
+      ++rows;
+      continue;
+    }
+    const int take = std::min({static_cast<int>(cand.size()), options.max_rows_per_pair, capacity - rows});
+    std::partial_sort(cand.begin(), cand.begin() + take, cand.end());
+    for (int c = 0; c < take; ++c) {
+      const Eigen::Vector3d y = vertexW(guest, Xg, cand[static_cast<size_t>(c)].second);
+      // d/dt [n^T (p_host - y)] with the plane attached to the host: the host's point velocity at
+      // y minus the guest's, along n (body 1 - body 2 with n from 2 to 1, as J_d).
+      pointJacobian(model, data, b1.joint, y, cdata.J_tmp, 1.0, false);
+      pointJacobian(model, data, b2.joint, y, cdata.J_tmp, -1.0, true);
+      A.row(rows).noalias() = d.n_W.transpose() * cdata.J_tmp;
+      lb[rows] = -params.xi * (cand[static_cast<size_t>(c)].first - params.d_s) / (params.d_i - params.d_s);
+      if (info) info[rows] = PlaneRowInfo{k, host1 ? 2 : 1, cand[static_cast<size_t>(c)].second};
+      ++rows;
+    }
+  }
+  return rows;
 }
 
 int fillDamperRows(const CollisionData& cdata, const DamperParams& params, Eigen::Ref<Eigen::MatrixXd> A,

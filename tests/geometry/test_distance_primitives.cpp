@@ -202,3 +202,94 @@ TEST(DistancePrimitives, MarginBroadPhaseAndDamperRow) {
   // Moving the link up (+z) is impossible for the planar arm; the slider moves another body.
   EXPECT_EQ(cd.distances[0].J_d[2], 0.0);
 }
+
+// A plate on link2 parallel to a wall (face against face): the closest points are not unique,
+// the distance is only piecewise smooth, and its one-sided derivative along u is the minimum
+// over the closest vertices. The single witness row J_d (one of GJK's closest points) gets it
+// wrong in one of the two directions of joint2; the supporting-plane rows give it exactly
+// (fillPlaneDamperRows: the cause of the paper scenario's 3 mm for d_s = 5 mm).
+TEST(DistancePrimitives, PlaneDamperRowsBoundTheDistanceWhereWitnessesAreNotUnique) {
+  Scene s;
+  int joint2 = -1;
+  for (size_t j = 0; j < s.model.joints.size(); ++j)
+    if (s.model.joints[j].name == "joint2") joint2 = static_cast<int>(j);
+  ASSERT_GE(joint2, 0);
+  ShapeSpec plate;
+  plate.type = ShapeType::kBox;
+  plate.box_size = Eigen::Vector3d(0.3, 0.05, 0.05);
+  CollisionBody body;
+  body.name = "plate";
+  body.joint = joint2;
+  body.X_JG = pose(Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Quaterniond::Identity());  // x in [1.25, 1.55] at q = 0
+  makeGeometry(plate, body);
+  s.collision.bodies.push_back(body);
+  const int plate_id = static_cast<int>(s.collision.bodies.size()) - 1;
+  ShapeSpec wall;
+  wall.type = ShapeType::kBox;
+  wall.box_size = Eigen::Vector3d(1.0, 0.1, 0.5);
+  // Its top face at y = -0.035: 10 mm below the plate's bottom face (y = -0.025), parallel.
+  addObstacle(s.collision, "wall", wall, pose(Eigen::Vector3d(1.4, -0.085, 0.1), Eigen::Quaterniond::Identity()));
+  int pair = -1;
+  for (size_t k = 0; k < s.collision.pairs.size(); ++k)
+    if (s.collision.pairs[k].first == plate_id) pair = static_cast<int>(k);
+  ASSERT_GE(pair, 0);
+
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(s.model.nq);
+  Data d(s.model);
+  CollisionData cd(s.model, s.collision);
+  forwardKinematics(s.model, d, q);
+  computeDistances(s.model, d, s.collision, cd, DistanceOptions{0.05});
+  int k = -1;
+  for (int i = 0; i < cd.num_active; ++i)
+    if (cd.distances[static_cast<size_t>(i)].pair == pair) k = i;
+  ASSERT_GE(k, 0);
+  ASSERT_NEAR(cd.distances[static_cast<size_t>(k)].distance, 0.01, 1e-9);
+  DamperParams p;  // d_i 0.05, d_s 0.005, xi 1
+  Eigen::MatrixXd A(64, s.model.nv);
+  Eigen::VectorXd lb(64);
+  std::vector<PlaneRowInfo> info(64);
+  const int rows = fillPlaneDamperRows(s.model, d, s.collision, cd, p, PlaneDamperOptions{}, A, lb, info.data());
+  std::vector<int> mine;
+  for (int r = 0; r < rows; ++r)
+    if (info[static_cast<size_t>(r)].distance == k) mine.push_back(r);
+  // Both closest features are faces; the wall's is the larger, so it carries the plane and the
+  // rows are the plate's 4 bottom corners (within d_i of the wall's plane; the top ones are
+  // 60 mm away). With the plate's plane the wall's far corners would make the rows conservative.
+  ASSERT_EQ(mine.size(), 4u);
+  for (int r : mine) {
+    EXPECT_EQ(info[static_cast<size_t>(r)].guest, 1);
+    EXPECT_NEAR(lb[r], -(0.01 - p.d_s) / (p.d_i - p.d_s), 1e-9);  // every corner is at d
+  }
+
+  // One-sided derivative of the distance along u by finite differences, vs min over the rows.
+  auto derivative = [&](const Eigen::VectorXd& u) {
+    const double eps = 1e-6;
+    Data dd(s.model);
+    CollisionData cc(s.model, s.collision);
+    PairDistance out;
+    out.J_d = Eigen::RowVectorXd::Zero(s.model.nv);
+    Eigen::VectorXd qe(s.model.nq);
+    integrate(s.model, q, u, eps, qe);
+    forwardKinematics(s.model, dd, qe);
+    updateGeometryPlacements(dd, s.collision, cc);
+    computePairDistance(s.model, dd, s.collision, cc, pair, out);
+    return (out.distance - 0.01) / eps;
+  };
+  double worst_witness = 0;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 12; ++trial) {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(s.model.nv);
+    if (trial < 2) u[s.model.joints[static_cast<size_t>(joint2)].idx_v] = trial == 0 ? 1.0 : -1.0;
+    else
+      for (int i = 0; i < s.model.nv; ++i) u[i] = normal(rng);
+    double rows_min = 1e300;
+    for (int r : mine) rows_min = std::min(rows_min, A.row(r).dot(u));
+    const double fd = derivative(u);
+    EXPECT_NEAR(rows_min, fd, 1e-4 * (1.0 + u.norm())) << "trial " << trial;
+    worst_witness = std::max(worst_witness, cd.distances[static_cast<size_t>(k)].J_d.dot(u) - fd);
+  }
+  // joint2 turns the plate about z at x = 1: its corners at x = 1.25 and 1.55 move at 0.25 and
+  // 0.55 m/rad along y; any single witness point over-estimates one of the two directions.
+  EXPECT_GT(worst_witness, 0.05);
+}

@@ -65,4 +65,18 @@ TEST(NoAllocation, SelfCollisionPassWithoutPenetration) {
   const long before = g_allocations.load();
   for (int it = 0; it < 20; ++it) computeDistances(m, d, c, cd, opt);
   EXPECT_EQ(g_allocations.load() - before, 0);
+  // The damper rows from the distances, supporting-plane rows included (preallocated buffers).
+  DamperParams p;
+  PlaneDamperOptions po;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(n) * po.max_rows_per_pair, m.nv);
+  Eigen::VectorXd lb(A.rows());
+  std::vector<PlaneRowInfo> info(static_cast<size_t>(A.rows()));
+  const long before_rows = g_allocations.load();
+  int rows = 0;
+  for (int it = 0; it < 20; ++it) {
+    rows = fillPlaneDamperRows(m, d, c, cd, p, po, A, lb, info.data());
+    fillDamperRows(cd, p, A, lb);
+  }
+  EXPECT_EQ(g_allocations.load() - before_rows, 0);
+  EXPECT_GT(rows, 0);
 }

@@ -6,7 +6,7 @@
 //   and converges to zero once the target is back within reach;
 // - warm-started and cold solves give the same trajectory;
 // and of the self-collision variant: with self-collision above reaching the arm stays at d_s or
-// more from the rest of the body; moved below reaching, the hand gets closer to its target and
+// more (to 0.1 mm) from the rest of the body; moved below reaching, the hand gets closer to its target and
 // the distance goes below d_s.
 #include <gtest/gtest.h>
 
@@ -134,7 +134,13 @@ TEST_F(PaperScenario, HandErrorDecreasesToItsLeastValueThenToZero) {
               worst_increase, worst_increase_far, e(sw), warm_->final_hand_error, increases);
   EXPECT_LE(worst_increase_far, 1e-9);  // a strict descent until within 1 cm of its least value
   // (measured: the chattering starts ~5e-3 above it, where the first weak joints saturate)
-  EXPECT_LT(worst_increase, 1e-5);      // then within the chattering
+  // Then within the chattering. Why 1e-5 m per step: a joint that flips between its velocity
+  // bounds +-v from one step to the next moves the hand by dt * 2 v * c, c its coupling to the
+  // hand through the hierarchy (m/rad). The chattering joints are the weakly coupled ones (head,
+  // v = 1 rad/s: measured rise 8.9e-7 m, c ~ 4e-4 m/rad); 1e-5 m admits c up to 5e-3 m/rad and
+  // fails for any real reversal, e.g. an arm joint (c ~ 0.1-0.5 m/rad, v ~ 4.6 rad/s: ~1e-3 m).
+  EXPECT_LT(worst_increase, 1e-5);
+  // The rises do not accumulate: the phase ends at its least value (to the same 1e-5 m).
   EXPECT_LT(least - least_seen, 1e-5);
   EXPECT_EQ(increases, 0);
   // Out of reach: it converges (the last tenth of the phase changes it by < 0.1 %) to a
@@ -200,6 +206,7 @@ struct CollisionRuns {
   Scenario above, below;
   RunOutput a, b;
   double amin = 1e9, bmin = 1e9, a_excess = 0;
+  double amin_all = 1e9;  // over every damped pair (legs included), not only the arm's
 };
 const CollisionRuns& collisionRuns() {
   static const CollisionRuns runs = [] {
@@ -212,12 +219,14 @@ const CollisionRuns& collisionRuns() {
     c.b = hqp::paper::runScenario(c.below, o);
     for (const auto& r : c.a.steps) {
       c.amin = std::min(c.amin, r.min_distance_watch);
+      c.amin_all = std::min(c.amin_all, r.min_distance);
       c.a_excess = std::max(c.a_excess, r.max_limit_excess);
     }
     for (const auto& r : c.b.steps) c.bmin = std::min(c.bmin, r.min_distance_watch);
-    std::printf("self-collision above reaching: min arm distance %.4f m (d_s %.4f), hand error %.4f m\n"
-                "self-collision below reaching: min arm distance %.4f m, hand error %.4f m\n",
-                c.amin, c.above.collision.params.d_s, c.a.final_hand_error, c.bmin, c.b.final_hand_error);
+    std::printf("self-collision above reaching: min arm distance %.6f m (all pairs %.6f; d_s %.4f), "
+                "hand error %.4f m\n"
+                "self-collision below reaching: min arm distance %.6f m, hand error %.4f m\n",
+                c.amin, c.amin_all, c.above.collision.params.d_s, c.a.final_hand_error, c.bmin, c.b.final_hand_error);
     return c;
   }();
   return runs;
@@ -235,13 +244,20 @@ TEST(PaperSelfCollision, MovingSelfCollisionBelowReachingChangesTheOutcomeAsTheH
   EXPECT_LT(c.b.final_hand_error, c.a.final_hand_error);
 }
 
-// KNOWN GAP (docs/paper-reproduction.md): with every damper row satisfied (zero slack at the
-// self-collision level) the measured minimum distance still goes to ~3.0 mm < d_s = 5 mm, so
-// d_dot = J_d u under-predicts the approach for some pair (geometry's J_d or the hull distance).
-// Enable once found: run with --gtest_also_run_disabled_tests.
-TEST(PaperSelfCollision, DISABLED_MinimumDistanceStaysAboveTheSafetyDistance) {
+// Above reaching the dampers hold the arm at d_s. Every sample counts: the minimum over all
+// recorded steps of the minimum over the pairs with an arm body. The damper rows are the
+// supporting-plane rows (geometry::fillPlaneDamperRows): with a single witness row per pair the
+// gripper's two end vertices alternated as GJK's witness on the torso hull and the distance went
+// to 3.0 mm (docs/paper-reproduction.md). Tolerance 0.1 mm: the rows are first order in dt u, so
+// at d = d_s, where they allow no approach, the second-order motion of one 1 ms step (~1e-7 m)
+// is what the damper corrects at rate xi / (d_i - d_s): measured 1.2 um below d_s on the arm,
+// 22 um on the legs (leg_left_3_link - leg_right_3_link, which the whole-body motion also presses).
+TEST(PaperSelfCollision, MinimumDistanceStaysAboveTheSafetyDistance) {
   const CollisionRuns& c = collisionRuns();
-  EXPECT_GE(c.amin, c.above.collision.params.d_s - 2e-4);
+  const double d_s = c.above.collision.params.d_s;
+  EXPECT_GE(c.amin, d_s - 1e-4);
+  EXPECT_GE(c.amin_all, d_s - 1e-4);
+  EXPECT_LT(c.amin, d_s + 1e-3);  // and the scenario does press the arm against the torso
 }
 
 }  // namespace

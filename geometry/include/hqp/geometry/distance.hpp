@@ -37,6 +37,7 @@ struct CollisionData {
   int num_narrow_phase = 0;                 ///< pairs that passed the broad phase
   std::vector<int> support_seed;            ///< per body: last extreme hull vertex (warm start)
   Eigen::Matrix3Xd J_tmp;                   ///< scratch, 3 x nv
+  std::vector<std::pair<double, int>> plane_candidates;  ///< scratch of fillPlaneDamperRows (reserved)
   /// Narrow phase: false (default) runs FCL's libccd GJK/EPA (fcl::detail::GJKSignedDistance,
   /// the routine behind fcl::distance with GST_LIBCCD and signed distance) with our own support
   /// functions: hill climbing on the hull's vertex graph from the last extreme vertex, without
@@ -88,5 +89,50 @@ double damperLowerBound(const PairDistance& distance, const DamperParams& params
 /// active distances with d <= d_i. Returns the number of rows written.
 int fillDamperRows(const CollisionData& cdata, const DamperParams& params, Eigen::Ref<Eigen::MatrixXd> A,
                    Eigen::Ref<Eigen::VectorXd> lb);
+
+/// Options of fillPlaneDamperRows().
+struct PlaneDamperOptions {
+  /// At most this many rows per pair (the guest vertices closest to the plane first).
+  int max_rows_per_pair = 4;
+  /// A body's vertices within this (metres) of its supporting plane form its closest feature
+  /// (1: vertex, 2: edge, more: face); the body with the larger feature carries the plane.
+  double feature_tolerance = 1e-6;
+};
+
+/// One row of fillPlaneDamperRows().
+struct PlaneRowInfo {
+  int distance = -1;  ///< index into cdata.distances (its pair: distances[distance].pair)
+  int guest = 0;      ///< 1 or 2: the row is guest vertex `vertex` of that body; 0: the witness row (J_d)
+  int vertex = -1;
+};
+
+/// Velocity-damper rows that stay valid where the closest features of a pair are not unique.
+///
+/// Why: the distance of two polytopes is only piecewise smooth. Where a face of one body is
+/// nearly parallel to an edge or a face of the other, several witness points are (nearly) the
+/// closest, GJK returns one of them, and J_d (that point's gradient) says nothing about the
+/// others: a solver that satisfies the single row J_d u >= lb can rotate the body about the
+/// witness and bring another vertex closer (measured on TALOS, docs/paper-reproduction.md: the
+/// gripper's two end vertices alternate as witness on the torso hull, and the distance went to
+/// 3 mm for d_s = 5 mm with every row satisfied).
+///
+/// What: for each active pair with d <= d_i, the plane through the host's witness point with the
+/// pair's normal supports the host body, and it stays a supporting plane when attached to the
+/// host (rigid motion). So d(q') >= min_j g_j(q') at every q', g_j the gap of guest vertex y_j
+/// to that plane (towards the guest), with equality at q (the guest's closest vertices lie on
+/// the plane). One damper row per guest vertex with g_j <= d_i (the max_rows_per_pair closest):
+///   n^T (J_host(y_j) - J_guest(y_j)) u >= -xi (g_j - d_s) / (d_i - d_s)   (signs as J_d: body 1 - body 2)
+/// keeps that lower bound, hence d, above d_s to first order, whichever vertex becomes closest.
+/// The host is the body with the higher-dimensional closest feature (a face against an edge), of
+/// equal ones the larger: the bound is then tight to first order where the guest's closest
+/// vertices lie over the host's feature (any other plane would only be conservative, never
+/// unsafe). The guest needs vertices (convex hull or box); a round guest (smooth distance) or a
+/// penetrating pair (no supporting plane) gives its single J_d row, as fillDamperRows().
+/// info (optional, A.rows() entries): what each row is (stable across steps: row names, warm start).
+/// Precondition: computeDistances() at the same configuration (cdata, data). Returns the rows
+/// written (at most A.rows()). Does not allocate.
+int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionModel& collision, CollisionData& cdata,
+                        const DamperParams& params, const PlaneDamperOptions& options, Eigen::Ref<Eigen::MatrixXd> A,
+                        Eigen::Ref<Eigen::VectorXd> lb, PlaneRowInfo* info = nullptr);
 
 }  // namespace hqp::geometry
