@@ -278,25 +278,100 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
   return true;
 }
 
+namespace {
+
+/// Row deletion by plane rotations (Golub & Van Loan, Sec. 12.5.3, mirrored
+/// for a lower-triangular L): rotations of W's columns concentrate W's row
+/// `pos` on one column, the same rotations of H's rows leave L lower
+/// Hessenberg; the row and that column are dropped, and rotations of L's (and
+/// Y's) columns make L lower triangular again. O(m^2 + (n + r) r) instead of a
+/// refactorisation. Returns false after the deletion when a pivot fell below
+/// the rank threshold (the caller then refactorises the block).
+bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
+  const int m = B.m(), r = B.r;
+  auto W = B.W.topLeftCorner(m, m);
+  // 1. W's row over the N columns gathered into column r (H's N rows are zero
+  //    in the block's columns: no fill).
+  for (int j = m - 1; j > r; --j) {
+    const double a = W(pos, j - 1), e = W(pos, j);
+    if (e == 0.0) continue;
+    const double rho = planeNorm(a, e);
+    rotate(W.col(j - 1), W.col(j), a / rho, e / rho);
+  }
+  // 2. Top-down over the L columns: W(pos, p) is moved into column p + 1; H's
+  //    rows p and p + 1 mix (row p gains an entry in column p + 1).
+  const int last = m > r ? r : r - 1;  // W's column that ends as the deleted row
+  for (int p = 0; p < last; ++p) {
+    B.L(p, p + 1) = 0.0;  // the strict upper part is not maintained
+    const double e = W(pos, p), a = W(pos, p + 1);
+    if (e == 0.0) continue;
+    const double rho = planeNorm(a, e);
+    const double c = a / rho, s = e / rho;
+    // col_p <- c col_p - s col_{p+1}; col_{p+1} <- s col_p + c col_{p+1}
+    rotate(W.col(p), W.col(p + 1), c, -s);
+    if (p + 1 < r) {
+      rotate(B.L.row(p).head(p + 2), B.L.row(p + 1).head(p + 2), c, -s);
+    } else {
+      B.L.row(p).head(p + 1) *= c;  // row p + 1 is an N row: zero in these columns
+    }
+  }
+  // 3. W(pos, :) = +-e_last, so W(:, last) = +-e_pos: drop both.
+  for (int j = last; j + 1 < m; ++j) W.col(j) = W.col(j + 1);
+  for (int i = pos; i + 1 < m; ++i) B.W.row(i).head(m - 1) = B.W.row(i + 1).head(m - 1);
+  B.rows.erase(B.rows.begin() + pos);
+  const int nl = m > r ? r : r - 1;  // L rows left (the deleted one was L row r - 1 when m == r)
+  // 4. Column rotations clear the super-diagonal, top-down; with m == r the
+  //    last column ends orthogonal to every row: it is freed.
+  for (int p = 0; p < nl && p + 1 < r; ++p) {
+    const double a = B.L(p, p), e = B.L(p, p + 1);
+    if (e == 0.0) continue;
+    const double rho = planeNorm(a, e);
+    const double c = a / rho, s = e / rho;
+    for (int i = p; i < nl; ++i) {
+      const double x = B.L(i, p), y = i == p ? e : B.L(i, p + 1);
+      B.L(i, p) = c * x + s * y;
+      B.L(i, p + 1) = -s * x + c * y;
+    }
+    B.L(p, p + 1) = 0.0;
+    rotate(ws.Y.col(B.c0 + p), ws.Y.col(B.c0 + p + 1), c, s);
+  }
+  B.r = nl;
+  for (int p = 0; p < nl; ++p)
+    if (!addsRank(std::abs(B.L(p, p)), B.L.row(p).head(p + 1).norm(), threshold)) return false;
+  return true;
+}
+
+/// Refactorises block b inside its own r columns from its current rows
+/// (coordinates W L), e.g. after a rank loss.
+void refactorizeInPlace(Workspace& ws, Block& B, int r_columns, double threshold) {
+  const int m = B.m();
+  const int r = B.r;
+  for (int i = 0; i < m; ++i) {
+    ws.D.row(i).head(r_columns).setZero();
+    if (r > 0)
+      ws.D.row(i).head(r).noalias() = B.W.row(i).head(r) * B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
+  }
+  if (m == 0) {
+    B.r = 0;
+    return;
+  }
+  factorize(ws, B, m, r_columns, threshold);
+}
+
+}  // namespace
+
 void removeRow(Workspace& ws, int b, int pos, double threshold) {
   Block& B = ws.blocks[b];
   const int m = B.m();
   const int r = B.r;
-  // Coordinates of the remaining rows in the block's own columns: rows of W L.
-  int k = 0;
-  for (int i = 0; i < m; ++i) {
-    if (i == pos) continue;
-    ws.D.row(k).head(r).noalias() =
-        B.W.row(i).head(r) * B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
-    ++k;
-  }
-  B.rows.erase(B.rows.begin() + pos);
   if (m - 1 == 0 || r == 0) {
+    B.rows.erase(B.rows.begin() + pos);
     B.r = 0;
     if (m - 1 > 0) B.W.topLeftCorner(m - 1, m - 1).setIdentity();
     return;
   }
-  factorize(ws, B, m - 1, r, threshold);
+  if (deleteRowByRotations(ws, B, pos, threshold)) return;
+  refactorizeInPlace(ws, B, r, threshold);  // a pivot vanished: rank decided again
 }
 
 void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
