@@ -57,7 +57,9 @@ Status ActiveSearch::run() {
   ws_.degenerate_steps = 0;
   std::fill(ws_.level_lambda_valid.begin(), ws_.level_lambda_valid.end(), 0);
   const int stages = has_inequalities_ ? ws_.levels + 1 : ws_.levels;
-  const int first = use_memory_ ? replayRemembered() : 0;
+  // With the time warm start, the remembered active set is replayed first
+  // (active_set_replay.cpp); the search solves the stages it could not certify.
+  const int first = use_memory_ ? replayRemembered(0) : 0;
   if (first == stages) return Status::Optimal;
   for (int k = first; k < ws_.levels; ++k) {
     const Status s = solveLevel(k);

@@ -64,13 +64,17 @@ void ActiveSearch::clearBlocksFrom(int first) {
   }
 }
 
-int ActiveSearch::replayRemembered() {
+int ActiveSearch::replayRemembered(int first_stage) {
   const auto t0 = Clock::now();
   const int p = ws_.levels;
+  const int stages = has_inequalities_ ? p + 1 : p;
+  // ws.u is the optimum of the stages above first_stage (0 at the start).
+  ws_.d = ws_.u;
   // Own blocks: the level's equalities (always active) and its remembered
-  // inequality rows; pre blocks: the remembered hard rows of higher levels.
+  // inequality rows; pre blocks: the remembered hard rows of higher levels
+  // (rows already active above are skipped).
   bool loaded = true;
-  for (int k = 0; k < p && loaded; ++k) {
+  for (int k = first_stage; k < p && loaded; ++k) {
     loaded = loaded && loadRemembered(preBlock(k), k - 1);
     Block& own = ws_.blocks[ownBlock(k)];
     for (int g = ws_.level_offset[k]; g < ws_.level_offset[k + 1]; ++g) {
@@ -83,16 +87,16 @@ int ActiveSearch::replayRemembered() {
     loaded = loaded && loadRemembered(ownBlock(k), k);
   }
   loaded = loaded && loadRemembered(preBlock(p), p - 1);
+  const int first_block = preBlock(first_stage);
   const int last_block = preBlock(p);
-  if (loaded) rebuildBlocks(ws_, 0, last_block, opt_.rank_threshold);
+  if (loaded) rebuildBlocks(ws_, first_block, last_block, opt_.rank_threshold);
   ws_.t_decomposition += usSince(t0);
 
   const auto t1 = Clock::now();
-  const int stages = has_inequalities_ ? p + 1 : p;
   if (!loaded) {
-    clearBlocksFrom(0);
+    clearBlocksFrom(first_block);
     ws_.t_warm += usSince(t1);
-    return 0;
+    return first_stage;
   }
   // The stages are replayed in order (eq. 31, block by block). Stage k is
   // certified when its multipliers have the right signs (eq. 38-39, the test
@@ -100,7 +104,7 @@ int ActiveSearch::replayRemembered() {
   // the final point keeps every row outside the own blocks (inactive rows, and
   // hard rows of pre blocks: a dependent hard row is held by the point that
   // activated it, not by the decomposition).
-  int certified = 0;
+  int certified = first_stage;
   for (; certified < stages; ++certified) {
     const int k = certified;
     current_level_ = k;
@@ -122,10 +126,9 @@ int ActiveSearch::replayRemembered() {
   // rows of levels <= k is kept: u_k is then optimal for levels 0..k at once,
   // a valid start for the search of stage k + 1. (A level's point is not
   // unique: an infeasible u_k does not condemn the stages below it.)
-  int resume = 0;
-  ws_.u.setZero();
-  ws_.d.setZero();  // u of the kept prefix
-  for (int k = 0; k < std::min(certified, p); ++k) {
+  int resume = first_stage;
+  ws_.u = ws_.d;
+  for (int k = first_stage; k < std::min(certified, p); ++k) {
     computeTarget(preBlock(k), ownBlock(k));
     ws_.u = ws_.ustar;
     if (firstInfeasibleLevel(k + 1) == k + 1) {
