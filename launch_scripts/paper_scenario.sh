@@ -6,12 +6,15 @@
 # runs the same scenario in one process for exact timing.
 #
 # usage: launch_scripts/paper_scenario.sh [--scenario FILE] [--self-collision [--below]]
+#                                         [--damper-rows plane|witness]
 #                                         [--time-scale X] [--domain N] [--namespace NS]
 #                                         [--profile P] [--run-dir DIR]
 #   --scenario F      target schedule (default components/config/paper_scenario.json)
 #   --self-collision  the self-collision variant (paper_selfcollision_scenario.json, + collision
 #                     process with components/config/paper_collision_talos.json)
 #   --below           with --self-collision: self-collision below reaching
+#   --damper-rows R   with --self-collision: collision's rows, plane (the config's default) or
+#                     witness (one J_d row per pair), docs/components.md
 #   --time-scale X    wall seconds per scenario second (default 1: 14 s for the paper scenario)
 #   --domain, --namespace, --profile: DDS (defaults $HQP_DOMAIN_ID or 0, paper_<pid>, hqp_local)
 #   --run-dir D       logs and recording.jsonl (hqp-record) here (default a new /tmp/hqp_paper.XXXXXX)
@@ -29,17 +32,19 @@ domain="${HQP_DOMAIN_ID:-0}"
 ns="paper_$$"
 profile="${HQP_DDS_PROFILE:-hqp_local}"
 run_dir=""
+damper_rows=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
     --self-collision) collision=1; shift ;;
     --below) below=1; shift ;;
+    --damper-rows) damper_rows="$2"; shift 2 ;;
     --time-scale) scale="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --namespace) ns="$2"; shift 2 ;;
     --profile) profile="$2"; shift 2 ;;
     --run-dir) run_dir="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "paper_scenario: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -128,7 +133,7 @@ run() {
   wait_for "$run_dir/hqp_solver.log" "stack " 20 || return 1
   sleep 0.2; check_alive || return 1
   if [ $collision -eq 1 ]; then
-    start collision "$bin/collision" --config "$cfg/paper_collision_talos.json"
+    start collision "$bin/collision" --config "$cfg/paper_collision_talos.json" ${damper_rows:+--damper-rows "$damper_rows"}
     wait_for "$run_dir/collision.log" "block '" 20 || return 1
   fi
   start robot_state "$bin/robot_state" --config "$cfg/robot_state_talos.json"

@@ -36,6 +36,12 @@ void set_level(CollisionConfig& cfg, const std::string& text) {
   }
 }
 
+void set_damper_rows(CollisionConfig& cfg, const std::string& text) {
+  if (text == "plane") cfg.plane_rows = true;
+  else if (text == "witness") cfg.plane_rows = false;
+  else throw std::invalid_argument("damper_rows must be \"plane\" or \"witness\" (got \"" + text + "\")");
+}
+
 void load_collision_config(const std::string& path, CollisionConfig& cfg) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read config " + path);
@@ -46,7 +52,8 @@ void load_collision_config(const std::string& path, CollisionConfig& cfg) {
     throw std::runtime_error(path + ": " + e.what());
   }
   static const std::set<std::string> known = {"urdf", "srdf", "obstacles", "free_flyer", "block_id",
-                                              "level", "d_i", "d_s", "xi", "deadline_ms",
+                                              "level", "d_i", "d_s", "xi", "damper_rows",
+                                              "max_rows_per_pair", "deadline_ms",
                                               "lease_ms", "duration_s", "comment"};
   for (const auto& [key, value] : j.items()) {
     if (known.count(key) == 0) throw std::runtime_error(path + ": unknown key '" + key + "'");
@@ -65,6 +72,12 @@ void load_collision_config(const std::string& path, CollisionConfig& cfg) {
     cfg.damper.d_i = j.value("d_i", cfg.damper.d_i);
     cfg.damper.d_s = j.value("d_s", cfg.damper.d_s);
     cfg.damper.xi = j.value("xi", cfg.damper.xi);
+    if (j.contains("damper_rows")) set_damper_rows(cfg, j["damper_rows"].get<std::string>());
+    if (j.contains("max_rows_per_pair")) {
+      if (!j["max_rows_per_pair"].is_number_integer())
+        throw std::invalid_argument("max_rows_per_pair must be an integer");
+      cfg.plane.max_rows_per_pair = j["max_rows_per_pair"].get<int>();
+    }
     cfg.deadline_ms = j.value("deadline_ms", cfg.deadline_ms);
     cfg.lease_ms = j.value("lease_ms", cfg.lease_ms);
     cfg.duration_s = j.value("duration_s", cfg.duration_s);
@@ -84,6 +97,10 @@ void check_collision_config(const CollisionConfig& cfg) {
                                 ", d_i " + std::to_string(cfg.damper.d_i) + ")");
   }
   if (!(cfg.damper.xi > 0)) throw std::invalid_argument("xi must be > 0");
+  if (cfg.plane.max_rows_per_pair < 1) {
+    throw std::invalid_argument("max_rows_per_pair must be >= 1 (got " + std::to_string(cfg.plane.max_rows_per_pair) +
+                                ")");
+  }
 }
 
 }  // namespace hqp::components

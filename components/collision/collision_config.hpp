@@ -17,6 +17,12 @@ struct CollisionConfig {
   int level = -1;          // priority index, or -1 with level_name
   std::string level_name;  // name of the solver's level (when level == -1)
   geometry::DamperParams damper;  // d_i, d_s [m], xi [m/s]
+  // Damper rows: true ("damper_rows": "plane", default) the supporting-plane rows of
+  // geometry::fillPlaneDamperRows (one row per guest vertex near the host's plane, at most
+  // plane.max_rows_per_pair per pair: "max_rows_per_pair"); false ("witness") the single J_d row
+  // per pair of fillDamperRows (can go below d_s where GJK's witness is not unique).
+  bool plane_rows = true;
+  geometry::PlaneDamperOptions plane;
   double deadline_ms = 20.0;      // stream QoS (state reader, block writer)
   double lease_ms = 50.0;
   double duration_s = 0.0;        // 0: until SIGINT/SIGTERM
@@ -24,6 +30,9 @@ struct CollisionConfig {
 
 // "2" -> level 2; "collision" -> level -1, level_name "collision".
 void set_level(CollisionConfig& cfg, const std::string& text);
+
+// "plane" -> plane_rows true, "witness" -> false; anything else throws std::invalid_argument.
+void set_damper_rows(CollisionConfig& cfg, const std::string& text);
 
 // Reads the keys present in `path`. Throws std::runtime_error naming the file and key.
 void load_collision_config(const std::string& path, CollisionConfig& cfg);

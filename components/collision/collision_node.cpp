@@ -79,8 +79,9 @@ void CollisionNode::work() {
     }
     writer_.write(block);
     if (first) {
-      log::info("first block published: state seq ", state.seq(), ", ", block.rows(), " row(s), ",
-                builder_.narrow_phase_pairs(), " pair(s) past the broad phase, ", ms, " ms");
+      log::info("first block published: state seq ", state.seq(), ", ", block.rows(), " row(s) of ",
+                builder_.active_pairs(), " pair(s) within d_i, ", builder_.narrow_phase_pairs(),
+                " pair(s) past the broad phase, ", ms, " ms");
       first = false;
     }
     std::lock_guard<std::mutex> lock(mutex_);

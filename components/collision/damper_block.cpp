@@ -1,23 +1,69 @@
 #include "damper_block.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <limits>
+#include <utility>
 
 #include "hqp/geometry/kinematics.hpp"
 
 namespace hqp::components {
 
+namespace {
+
+Eigen::Index capacity(const geometry::CollisionModel& collision, const DamperRows& rows) {
+  const Eigen::Index per_pair = rows.plane ? std::max(1, rows.options.max_rows_per_pair) : 1;
+  return static_cast<Eigen::Index>(collision.pairs.size()) * per_pair;
+}
+
+// "bodyA|bodyB", and for a plane row ":<guest>v<vertex>", written into s (no temporary string:
+// once s has the capacity, no allocation).
+void write_name(std::string& s, const std::string& a, const std::string& b, int guest, int vertex) {
+  s.assign(a);
+  s += '|';
+  s += b;
+  if (guest == 0) return;
+  char buf[16];
+  buf[0] = ':';
+  buf[1] = static_cast<char>('0' + guest);
+  buf[2] = 'v';
+  const auto res = std::to_chars(buf + 3, buf + sizeof buf, vertex);
+  s.append(buf, res.ptr);
+}
+
+}  // namespace
+
 DamperBlockBuilder::DamperBlockBuilder(const geometry::Model& model,
                                        const geometry::CollisionModel& collision,
-                                       const geometry::DamperParams& params, BlockIdentity identity)
+                                       const geometry::DamperParams& params, BlockIdentity identity,
+                                       DamperRows rows)
     : model_(model),
       collision_(collision),
       params_(params),
       identity_(std::move(identity)),
+      rows_(rows),
       layout_(model),
       data_(model),
       cdata_(model, collision),
-      A_(Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(collision.pairs.size()), model.nv)),
-      lb_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(collision.pairs.size()))) {}
+      A_(Eigen::MatrixXd::Zero(capacity(collision, rows), model.nv)),
+      lb_(Eigen::VectorXd::Zero(capacity(collision, rows))),
+      info_(static_cast<size_t>(capacity(collision, rows))) {
+  spare_names_.reserve(info_.size());
+}
+
+void DamperBlockBuilder::set_row_count(std::vector<std::string>& names, int rows) {
+  const size_t n = static_cast<size_t>(rows);
+  // Strings of the rows that go are kept (their buffers) for the rows that come later.
+  for (size_t i = n; i < names.size(); ++i) {
+    if (spare_names_.size() < spare_names_.capacity()) spare_names_.push_back(std::move(names[i]));
+  }
+  const size_t old = names.size();
+  names.resize(n);
+  for (size_t i = old; i < n && !spare_names_.empty(); ++i) {
+    names[i].swap(spare_names_.back());
+    spare_names_.pop_back();
+  }
+}
 
 bool DamperBlockBuilder::build(const hqp_msgs::msg::RobotState& state,
                                hqp_msgs::msg::ConstraintBlock& out, std::string* why) {
@@ -25,7 +71,20 @@ bool DamperBlockBuilder::build(const hqp_msgs::msg::RobotState& state,
   geometry::forwardKinematics(model_, data_, q_);
   // The activation margin is d_i: pairs farther apart give no row.
   geometry::computeDistances(model_, data_, collision_, cdata_, geometry::DistanceOptions{params_.d_i});
-  const int rows = geometry::fillDamperRows(cdata_, params_, A_, lb_);
+  active_pairs_ = 0;
+  for (int k = 0; k < cdata_.num_active; ++k) active_pairs_ += cdata_.distances[k].distance <= params_.d_i;
+  int rows = 0;
+  if (rows_.plane) {
+    rows = geometry::fillPlaneDamperRows(model_, data_, collision_, cdata_, params_, rows_.options, A_, lb_,
+                                         info_.data());
+  } else {
+    rows = geometry::fillDamperRows(cdata_, params_, A_, lb_);
+    // fillDamperRows' order: the active distances with d <= d_i, in sequence.
+    int r = 0;
+    for (int k = 0; k < cdata_.num_active && r < rows; ++k) {
+      if (cdata_.distances[k].distance <= params_.d_i) info_[static_cast<size_t>(r++)] = {k, 0, -1};
+    }
+  }
 
   out.id(identity_.id);
   out.level(identity_.level);
@@ -37,18 +96,19 @@ bool DamperBlockBuilder::build(const hqp_msgs::msg::RobotState& state,
   out.J().resize(static_cast<size_t>(rows) * model_.nv);
   out.lb().resize(rows);
   out.ub().assign(rows, std::numeric_limits<double>::infinity());
-  out.row_names().resize(rows);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < model_.nv; ++c) out.J()[static_cast<size_t>(r) * model_.nv + c] = A_(r, c);
-    out.lb()[r] = lb_[r];
+  set_row_count(out.row_names(), rows);
+  // A_ is column-major with row_capacity() rows: read it down the columns.
+  double* J = out.J().data();
+  for (int c = 0; c < model_.nv; ++c) {
+    const double* col = A_.col(c).data();
+    for (int r = 0; r < rows; ++r) J[static_cast<size_t>(r) * model_.nv + c] = col[r];
   }
-  // Names in fillDamperRows' order: the active distances with d <= d_i, in sequence.
-  int r = 0;
-  for (int k = 0; k < cdata_.num_active && r < rows; ++k) {
-    const geometry::PairDistance& d = cdata_.distances[k];
-    if (d.distance > params_.d_i) continue;
-    const geometry::CollisionPair& pair = collision_.pairs[d.pair];
-    out.row_names()[r++] = collision_.bodies[pair.first].name + "|" + collision_.bodies[pair.second].name;
+  for (int r = 0; r < rows; ++r) {
+    out.lb()[r] = lb_[r];
+    const geometry::PlaneRowInfo& in = info_[static_cast<size_t>(r)];
+    const geometry::CollisionPair& pair = collision_.pairs[cdata_.distances[in.distance].pair];
+    write_name(out.row_names()[r], collision_.bodies[pair.first].name, collision_.bodies[pair.second].name,
+               in.guest, in.vertex);
   }
   return true;
 }

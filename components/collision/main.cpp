@@ -27,6 +27,9 @@ const char* kUsage =
     "  --level L             priority level: an index (0 = highest) or a level name of the stack\n"
     "  --d-i M, --d-s M      influence and security distances [m] (default 0.05, 0.005)\n"
     "  --xi V                damper gain [m/s] (default 1)\n"
+    "  --damper-rows plane|witness  supporting-plane rows, several per pair where the closest\n"
+    "                        features are not unique (default), or one J_d row per pair\n"
+    "  --max-rows-per-pair N plane rows: at most N per pair (default 4)\n"
     "  --deadline-ms MS, --lease-ms MS  stream QoS (default 20, 50)\n"
     "  --duration S          stop after S seconds (default: until SIGINT/SIGTERM)\n"
     "Exit status: 0 on a clean stop, 1 on a runtime failure, 2 on bad arguments.\n\n";
@@ -42,6 +45,18 @@ void apply_flags(tools::CliArgs& args, CollisionConfig& cfg) {
   cfg.damper.d_i = args.number("--d-i", cfg.damper.d_i);
   cfg.damper.d_s = args.number("--d-s", cfg.damper.d_s);
   cfg.damper.xi = args.number("--xi", cfg.damper.xi);
+  if (auto v = args.value("--damper-rows")) set_damper_rows(cfg, *v);
+  if (auto v = args.value("--max-rows-per-pair")) {
+    size_t used = 0;
+    int n = 0;
+    try {
+      n = std::stoi(*v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != v->size()) throw std::invalid_argument("bad integer for --max-rows-per-pair: " + *v);
+    cfg.plane.max_rows_per_pair = n;
+  }
   cfg.deadline_ms = args.number("--deadline-ms", cfg.deadline_ms);
   cfg.lease_ms = args.number("--lease-ms", cfg.lease_ms);
   cfg.duration_s = args.number("--duration", cfg.duration_s);
@@ -85,7 +100,8 @@ int run(int argc, char** argv) {
     log::info("model ", model.name, ": nv ", model.nv, ", ", collision.bodies.size(), " bodies, ",
               all_pairs, " self pairs, ", removed, " disabled by the SRDF, ", obstacles,
               " obstacle(s); ", collision.pairs.size(), " pairs checked");
-    DamperBlockBuilder builder(model, collision, cfg.damper, {cfg.block_id, cfg.level, cfg.level_name});
+    DamperBlockBuilder builder(model, collision, cfg.damper, {cfg.block_id, cfg.level, cfg.level_name},
+                               DamperRows{cfg.plane_rows, cfg.plane});
 
     const dds::StreamTiming timing{from_ms(cfg.deadline_ms), from_ms(cfg.lease_ms)};
     dds::Participant participant(opts, "collision");
@@ -99,7 +115,10 @@ int run(int argc, char** argv) {
           &node, fdds::StatusMask::data_available() << fdds::StatusMask::requested_deadline_missed());
       log::info("block '", cfg.block_id, "' at level ",
                 cfg.level >= 0 ? std::to_string(cfg.level) : "'" + cfg.level_name + "'", " (d_i ",
-                cfg.damper.d_i, " m, d_s ", cfg.damper.d_s, " m, xi ", cfg.damper.xi, " m/s) on ",
+                cfg.damper.d_i, " m, d_s ", cfg.damper.d_s, " m, xi ", cfg.damper.xi, " m/s; ",
+                cfg.plane_rows ? "plane rows, at most " + std::to_string(cfg.plane.max_rows_per_pair) + " per pair"
+                               : std::string("witness rows, one per pair"),
+                ", up to ", builder.row_capacity(), " rows) on ",
                 participant.topic_name(dds::topics::constraint_blocks), ", domain ", opts.domain_id);
       if (cfg.duration_s > 0) {
         wait_for_shutdown(std::chrono::milliseconds(static_cast<long long>(cfg.duration_s * 1000)));

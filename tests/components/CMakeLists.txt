@@ -61,6 +61,13 @@ if(TARGET robot_state AND TARGET collision)
   add_dependencies(test_collision_component collision)
   add_test(NAME component_collision COMMAND test_collision_component)
 
+  # collision's block builder and config without DDS traffic (plane / witness rows, row names,
+  # no allocation after warm-up).
+  add_executable(test_damper_block test_damper_block.cpp)
+  target_link_libraries(test_damper_block PRIVATE hqp_collision_block GTest::gtest_main)
+  add_test(NAME component_collision_block COMMAND test_damper_block)
+  set_tests_properties(component_collision_block PROPERTIES LABELS "components" TIMEOUT 180)
+
   add_test(NAME component_record_target
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_record_target.sh
                    $<TARGET_FILE:robot_state> $<TARGET_FILE:hqp-record> $<TARGET_FILE:hqp-target>

@@ -38,21 +38,42 @@ struct ExpectedRow {
   double lb;
 };
 
-// The damper rows computed here, independently of the collision process (same geometry calls,
-// the bound written from its formula): name -> row.
+// The damper rows computed here, independently of the collision process (same geometry calls;
+// the names written from their format, docs/components.md): name -> row. plane: the
+// supporting-plane rows (collision's default, at most 4 per pair); else one witness row per pair,
+// its bound written from the formula.
 std::map<std::string, ExpectedRow> expected_rows(const geo::Model& model, const geo::CollisionModel& cm,
-                                                 const Eigen::VectorXd& q, double d_i, double d_s, double xi) {
+                                                 const Eigen::VectorXd& q, double d_i, double d_s, double xi,
+                                                 bool plane = true) {
   geo::Data data(model);
   geo::CollisionData cdata(model, cm);
   geo::forwardKinematics(model, data, q);
   geo::computeDistances(model, data, cm, cdata, geo::DistanceOptions{d_i});
+  auto pair_name = [&](int k) {
+    const auto& pair = cm.pairs[cdata.distances[k].pair];
+    return cm.bodies[pair.first].name + "|" + cm.bodies[pair.second].name;
+  };
   std::map<std::string, ExpectedRow> rows;
+  if (plane) {
+    const geo::PlaneDamperOptions options;  // max_rows_per_pair 4
+    const Eigen::Index cap = static_cast<Eigen::Index>(cm.pairs.size()) * options.max_rows_per_pair;
+    Eigen::MatrixXd A(cap, model.nv);
+    Eigen::VectorXd lb(cap);
+    std::vector<geo::PlaneRowInfo> info(static_cast<size_t>(cap));
+    const int n = geo::fillPlaneDamperRows(model, data, cm, cdata, geo::DamperParams{d_i, d_s, xi}, options, A, lb,
+                                           info.data());
+    for (int r = 0; r < n; ++r) {
+      const geo::PlaneRowInfo& in = info[r];
+      rows[pair_name(in.distance) +
+           (in.guest == 0 ? "" : ":" + std::to_string(in.guest) + "v" + std::to_string(in.vertex))] =
+          ExpectedRow{A.row(r), lb[r]};
+    }
+    return rows;
+  }
   for (int k = 0; k < cdata.num_active; ++k) {
     const geo::PairDistance& d = cdata.distances[k];
     if (d.distance > d_i) continue;
-    const auto& pair = cm.pairs[d.pair];
-    rows[cm.bodies[pair.first].name + "|" + cm.bodies[pair.second].name] =
-        ExpectedRow{d.J_d, -xi * (d.distance - d_s) / (d_i - d_s)};
+    rows[pair_name(k)] = ExpectedRow{d.J_d, -xi * (d.distance - d_s) / (d_i - d_s)};
   }
   return rows;
 }
@@ -151,7 +172,9 @@ TEST(Collision, BlockRowsMatchGeometryForTheState) {
   ASSERT_GT(expected.size(), 0u) << "the test posture has no pair within d_i";
   int obstacle_rows = 0;
   for (const auto& [name, row] : expected) obstacle_rows += name.find("ball") != std::string::npos;
-  std::printf("expected %zu rows, %d with the obstacle\n", expected.size(), obstacle_rows);
+  const size_t pairs = expected_rows(model, cm, q, d_i, d_s, xi, false).size();
+  std::printf("expected %zu plane rows of %zu pairs, %d with the obstacle\n", expected.size(), pairs, obstacle_rows);
+  EXPECT_GT(expected.size(), pairs) << "no pair with several plane rows: the test does not tell plane from witness";
 
   const hqp::components::StateLayout layout(model);
   RobotState state;
@@ -187,15 +210,16 @@ TEST(Collision, BlockRowsMatchGeometryForTheState) {
 }
 
 TEST(Collision, PublishesAnEmptyBlockWhenNothingIsInRange) {
-  // The Panda config file, with the level overridden by name on the command line.
+  // The Panda config file, with the level overridden by name on the command line (and the
+  // witness rows picked by flag).
   Graph g(88, {"--config", std::string(HQP_COMPONENTS_CONFIG_DIR) + "/collision_panda.json", "--level",
-               "collision", "--id", "panda_collision"});
+               "collision", "--id", "panda_collision", "--damper-rows", "witness"});
   const std::string urdf = kRobots + "/panda/panda.urdf";
   const geo::Model model = geo::loadModel(urdf, {false});
   const Eigen::VectorXd q = geo::groupStateConfiguration(model, geo::loadSrdf(kRobots + "/panda/panda.srdf"), "default");
   geo::CollisionModel cm = geo::loadCollisionModel(model, urdf);
   geo::removeDisabledPairs(cm, geo::loadSrdf(kRobots + "/panda/panda.srdf"));
-  ASSERT_EQ(expected_rows(model, cm, q, 0.05, 0.005, 1.0).size(), 0u) << "the posture is not free";
+  ASSERT_EQ(expected_rows(model, cm, q, 0.05, 0.005, 1.0, false).size(), 0u) << "the posture is not free";
 
   const hqp::components::StateLayout layout(model);
   RobotState state;
