@@ -275,7 +275,7 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
   SvdRecursionSolver equality_svd(base_options);
   CodRecursionSolver equality_cod(base_options);
   CascadeSolver cascade(base_options);
-  HcodSolver cold(optionsFor(base_options, SolverMode::kScratch));
+  HcodSolver cold(optionsFor(base_options, SolverMode::kStage));  // compare_cold: no time warm start
 
   size_t next_target = 0;
   // Events by step, file order kept for equal steps. (Sorted through indices: std::stable_sort's
@@ -417,7 +417,12 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
       }
     }
 
-    if (options.compare_cold) rec.cold_du = (cold.solve(p).u - r.u).cwiseAbs().maxCoeff();
+    if (options.compare_cold) {
+      const Result& rc = cold.solve(p);
+      rec.cold_du = (rc.u - r.u).cwiseAbs().maxCoeff();
+      for (size_t k = 0; k + 1 < rc.w.size(); ++k)
+        if (rc.w[k].size() > 0) rec.cold_dw = std::max(rec.cold_dw, (rc.w[k] - r.w[k]).cwiseAbs().maxCoeff());
+    }
     geometry::integrate(model, q, r.u, dt, q);
     for (size_t i = 0; i < out.joint_idx_q.size(); ++i) {
       const double v = q[out.joint_idx_q[i]];

@@ -113,6 +113,7 @@ struct StepRecord {
   std::vector<double> stage_warm_us;  // stage_costs: warm start part of the "warm" series
   std::vector<double> equality_us;    // equality_costs: hcod, svd, cod (wall, us)
   double cold_du = 0;                 // compare_cold: max |u - u_cold| on this step's problem
+  double cold_dw = 0;                 // compare_cold: max |w - w_cold| over the levels above the last
   double max_limit_excess = 0;        // max over joints of q - q_max, q_min - q (after the step)
 };
 

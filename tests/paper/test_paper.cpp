@@ -48,7 +48,11 @@ class PaperScenario : public ::testing::Test {
     o.mode = SolverMode::kWarm;
     o.compare_cold = true;
     warm_ = std::make_unique<RunOutput>(hqp::paper::runScenario(*scenario_, o));
-    o.mode = SolverMode::kScratch;
+    // Cold: no time warm start (the solver's cold solve, level-to-level warm
+    // start on). The "from scratch" variant of Fig. 1 also settles the few
+    // numerically rank-deficient least-error steps of the hand on u of its own
+    // (docs/paper-reproduction.md).
+    o.mode = SolverMode::kStage;
     o.compare_cold = false;
     cold_ = std::make_unique<RunOutput>(hqp::paper::runScenario(*scenario_, o));
   }
@@ -155,11 +159,17 @@ TEST_F(PaperScenario, HandErrorDecreasesToItsLeastValueThenToZero) {
 
 TEST_F(PaperScenario, WarmStartedAndColdSolvesGiveTheSameTrajectory) {
   ASSERT_EQ(warm_->steps.size(), cold_->steps.size());
-  // 1. Every step's problem on the warm trajectory solved cold gives the same u.
-  double worst_du = 0;
+  // 1. Every step's problem on the warm trajectory, solved cold (no time warm
+  //    start), gives the same slacks at every task level (the last, velocity
+  //    minimisation, has w = u): the same lexicographic optimum. And the same u, except on the few steps where the hand level is
+  //    numerically rank deficient at its least-error point: there several u
+  //    reach the same slacks within the solver's tolerances (the rank threshold
+  //    decides), and the warm start keeps the previous step's active set.
+  double worst_du = 0, worst_dw = 0;
   int first_du = -1, count_du = 0;
   for (const auto& r : warm_->steps) {
     worst_du = std::max(worst_du, r.cold_du);
+    worst_dw = std::max(worst_dw, r.cold_dw);
     if (r.cold_du > 1e-6) {
       ++count_du;
       if (first_du < 0) first_du = r.step;
@@ -170,34 +180,34 @@ TEST_F(PaperScenario, WarmStartedAndColdSolvesGiveTheSameTrajectory) {
     std::printf("u differs (%d steps) first at step %d: hand error %.6f, iterations %d, active %s\n", count_du, first_du,
                 r.task_error[static_cast<size_t>(warm_->hand_index)], r.iterations, r.active_rows.c_str());
   }
-  // 2. The closed loops with and without warm start (HCOD from scratch) give the same trajectory:
-  // to rounding until the chattering at the least-error point starts (the hand error within
-  // 1e-4 of its least value), and within the chattering's amplitude after.
-  const int hand = warm_->hand_index;
-  const int sw = switchStep(*scenario_);
-  double least = 1e300;
-  for (int i = 0; i < sw; ++i) least = std::min(least, warm_->steps[static_cast<size_t>(i)].task_error[static_cast<size_t>(hand)]);
-  double worst_before = 0, worst = 0;  // before / after the chattering onset
+  // 2. The closed loops with and without the time warm start: the same trajectory
+  //    to rounding until the first such step; after it, q may drift apart in
+  //    directions that no task sees (no posture task: the velocity level leaves
+  //    them to the history of the rank decisions), but every task error stays the same.
+  double worst_q_before = 0, worst_q = 0, worst_task = 0;
   double warm_it = 0, cold_it = 0;
-  bool chattering = false;
   for (size_t i = 0; i < warm_->steps.size(); ++i) {
-    const double d = (warm_->steps[i].q - cold_->steps[i].q).cwiseAbs().maxCoeff();
-    chattering = chattering || warm_->steps[i].task_error[static_cast<size_t>(hand)] < least + 1e-4;
-    if (!chattering) worst_before = std::max(worst_before, d);
-    worst = std::max(worst, d);
-    warm_it += warm_->steps[i].iterations;
-    cold_it += cold_->steps[i].iterations;
+    const auto& w = warm_->steps[i];
+    const auto& c = cold_->steps[i];
+    const double d = (w.q - c.q).cwiseAbs().maxCoeff();
+    if (first_du < 0 || w.step <= first_du) worst_q_before = std::max(worst_q_before, d);
+    worst_q = std::max(worst_q, d);
+    for (size_t t = 0; t < w.task_error.size(); ++t)
+      worst_task = std::max(worst_task, std::abs(w.task_error[t] - c.task_error[t]));
+    warm_it += w.iterations;
+    cold_it += c.iterations;
   }
   const double n = static_cast<double>(warm_->steps.size());
-  std::printf("max |u_warm - u_cold| on the same problem %.3e; max |q_warm - q_cold| %.3e before the chattering, "
-              "%.3e in all; iterations per step: warm %.2f, cold %.2f\n",
-              worst_du, worst_before, worst, warm_it / n, cold_it / n);
-  // Measured: the same u on all but a handful of steps (5 of 8000), where the hand level is
-  // numerically rank deficient at its least-error point and the two solves settle a weak joint
-  // (head) on opposite velocity bounds, both within the solver's tolerances
-  // (docs/paper-reproduction.md). The trajectories then differ by at most one step of that joint.
+  std::printf("same problem: max |w_warm - w_cold| %.3e, max |u_warm - u_cold| %.3e; closed loops: max |q_warm - "
+              "q_cold| %.3e up to the first differing step, %.3e in all, max task error difference %.3e; "
+              "iterations per step: warm %.2f, cold %.2f\n",
+              worst_dw, worst_du, worst_q_before, worst_q, worst_task, warm_it / n, cold_it / n);
+  // Measured (4000 steps): slacks equal to 1e-8; u differs on 2 steps; q equal to 1e-9 before
+  // them; task errors within 2.1e-4 (m, rad) over the whole run.
+  EXPECT_LT(worst_dw, 1e-6);
   EXPECT_LE(count_du, static_cast<int>(warm_->steps.size()) / 500);
-  EXPECT_LT(worst, 5e-3);
+  EXPECT_LT(worst_q_before, 1e-6);
+  EXPECT_LT(worst_task, 1e-3);
   EXPECT_LT(warm_it, cold_it);  // the point of the warm start
 }
 
