@@ -5,7 +5,13 @@
 # collision shares, missed cycles), plus robot_state's own missed-cycle count.
 #
 # usage: launch_scripts/bench_loop.sh [--duration S] [--domain N] [--profile P] [--run-dir DIR]
+#                                     [--rt] [--mlockall]
 #   --profile P   hqp_local (default: SHM + UDP 127.0.0.1), hqp_udp_loopback or hqp_shm_only
+#   --rt          real-time scheduling: every process gets --rt-priority (SCHED_FIFO): robot_state
+#                 80, hqp-loop-bench 75, hqp_solver 70, collision 60 (HQP_RT_PRIORITIES="RS BENCH
+#                 SOLVER COLLISION" to change them, 0: that process not real-time); each process logs whether it was set, and this
+#                 script prints each process's policy (a refusal is a warning, the run goes on)
+#   --mlockall    with --rt: every process also locks its memory (mlockall)
 # Binaries: $HQP_BIN_DIR (default build/bin). Exit 1 if a process failed.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -15,13 +21,17 @@ duration=60
 domain="${HQP_DOMAIN_ID:-110}"
 profile="${HQP_DDS_PROFILE:-hqp_local}"
 run_dir=""
+rt=0
+mlock=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --profile) profile="$2"; shift 2 ;;
     --run-dir) run_dir="$2"; shift 2 ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --rt) rt=1; shift ;;
+    --mlockall) mlock=1; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "bench_loop: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -30,6 +40,27 @@ mkdir -p "$run_dir"
 export HQP_DDS_PROFILES_FILE="$cfg/dds_profiles.xml" HQP_DDS_PROFILE="$profile"
 export HQP_DOMAIN_ID="$domain" HQP_NAMESPACE="bench_$$"
 echo "bench_loop: domain $domain, namespace bench_$$, profile $profile, $(nproc) CPU(s); logs in $run_dir"
+echo "bench_loop: load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+
+# Real-time options per process (empty without --rt).
+rt_rs=() rt_bench=() rt_solver=() rt_coll=()
+if [ "$rt" = 1 ]; then
+  read -r p_rs p_bench p_solver p_coll <<<"${HQP_RT_PRIORITIES:-80 75 70 60}"
+  extra=()
+  [ "$mlock" = 1 ] && extra=(--mlockall)
+  rt_flags() { if [ "$1" -gt 0 ]; then echo "--rt-priority $1 ${extra[*]}"; fi; }   # 0: not real-time
+  read -r -a rt_rs <<<"$(rt_flags "$p_rs")"
+  read -r -a rt_bench <<<"$(rt_flags "$p_bench")"
+  read -r -a rt_solver <<<"$(rt_flags "$p_solver")"
+  read -r -a rt_coll <<<"$(rt_flags "$p_coll")"
+  if ! chrt -f 1 true 2>/dev/null; then
+    echo "bench_loop: WARNING: --rt asked but SCHED_FIFO cannot be set here ($(id -un), needs root," \
+         "CAP_SYS_NICE or RLIMIT_RTPRIO); the processes will log the refusal and run with the default scheduler" >&2
+  fi
+  echo "bench_loop: --rt: SCHED_FIFO robot_state $p_rs, hqp-loop-bench $p_bench, hqp_solver $p_solver," \
+       "collision $p_coll$([ "$mlock" = 1 ] && echo ", mlockall"); RT throttling" \
+       "$(cat /proc/sys/kernel/sched_rt_runtime_us 2>/dev/null)/$(cat /proc/sys/kernel/sched_rt_period_us 2>/dev/null) us"
+fi
 
 pids=()
 cleanup() {
@@ -45,9 +76,9 @@ cleanup() {
 trap 'cleanup; exit 130' INT TERM
 trap cleanup EXIT
 
-"$bin/hqp_solver" --stack "$cfg/talos_stack.json" >"$run_dir/hqp_solver.log" 2>&1 & pids+=($!)
-"$bin/collision" --config "$cfg/collision_talos.json" >"$run_dir/collision.log" 2>&1 & pids+=($!)
-"$bin/robot_state" --config "$cfg/robot_state_talos.json" >"$run_dir/robot_state.log" 2>&1 & rs_pid=$!; pids+=($rs_pid)
+"$bin/hqp_solver" --stack "$cfg/talos_stack.json" "${rt_solver[@]}" >"$run_dir/hqp_solver.log" 2>&1 & pids+=($!)
+"$bin/collision" --config "$cfg/collision_talos.json" "${rt_coll[@]}" >"$run_dir/collision.log" 2>&1 & pids+=($!)
+"$bin/robot_state" --config "$cfg/robot_state_talos.json" "${rt_rs[@]}" >"$run_dir/robot_state.log" 2>&1 & rs_pid=$!; pids+=($rs_pid)
 (
   i=0
   while :; do
@@ -57,10 +88,21 @@ trap cleanup EXIT
   done
 ) & pids+=($!)
 
-"$bin/hqp-loop-bench" --duration "$duration" --rate 1000 | tee "$run_dir/bench.txt"
+# What the kernel says of each process's policy (an --rt refusal shows here too).
+( sleep 3
+  for e in "hqp_solver ${pids[0]}" "collision ${pids[1]}" "robot_state $rs_pid"; do
+    set -- $e
+    echo "bench_loop: $1 scheduling: $(chrt -p "$2" 2>&1 | sed 's/.*: //' | paste -sd' ')" >&2
+  done ) &
+"$bin/hqp-loop-bench" --duration "$duration" --rate 1000 "${rt_bench[@]}" | tee "$run_dir/bench.txt"
 rc=${PIPESTATUS[0]}
+echo "bench_loop: load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
 kill "${pids[3]}" 2>/dev/null    # the target loop
-kill -TERM "$rs_pid" 2>/dev/null
-for _ in $(seq 50); do kill -0 "$rs_pid" 2>/dev/null || break; sleep 0.1; done
+for p in "$rs_pid" "${pids[0]}" "${pids[1]}"; do kill -TERM "$p" 2>/dev/null; done
+for p in "$rs_pid" "${pids[0]}" "${pids[1]}"; do
+  for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+done
 echo "  robot_state: $(grep -h "stopped after" "$run_dir/robot_state.log" | sed 's/.*stopped/stopped/')"
+echo "  hqp_solver: $(grep -h "cycle timing" "$run_dir/hqp_solver.log" | sed 's/.*cycle timing/cycle timing/')"
+grep -h "real-time scheduling\|memory locked\|memory NOT" "$run_dir"/*.log | sed 's/^/  /'
 exit $rc

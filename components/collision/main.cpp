@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli_args.hpp"
+#include "hqp_dds/realtime.hpp"
 #include "collision_config.hpp"
 #include "collision_node.hpp"
 #include "hqp/geometry/srdf.hpp"
@@ -17,7 +18,7 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 const char* kUsage =
-    "usage: collision [DDS options] [--config FILE] [options]\n"
+    "usage: collision [DDS options] [--config FILE] [options] [--rt-priority N] [--mlockall]\n"
     "  --config FILE         JSON settings (components/config/collision_*.json); flags override it\n"
     "  --urdf FILE           robot model (collision geometry from its <collision> elements)\n"
     "  --srdf FILE           disabled collision pairs\n"
@@ -58,10 +59,13 @@ int run(int argc, char** argv) {
   install_shutdown_handlers();
   dds::DdsOptions opts;
   CollisionConfig cfg;
+  dds::RealtimeOptions realtime;
   try {
-    tools::CliArgs args(dds::parse_dds_flags(argc, argv, opts));
+    std::vector<std::string> rest = dds::parse_dds_flags(argc, argv, opts);
+    realtime = dds::parse_realtime_flags(rest);
+    tools::CliArgs args(rest);
     if (args.flag("--help", "-h")) {
-      std::cout << kUsage << dds::dds_flags_help();
+      std::cout << kUsage << dds::realtime_flags_help() << dds::dds_flags_help();
       return 0;
     }
     if (auto file = args.value("--config")) load_collision_config(*file, cfg);
@@ -88,6 +92,7 @@ int run(int argc, char** argv) {
     DamperBlockBuilder builder(model, collision, cfg.damper, {cfg.block_id, cfg.level, cfg.level_name});
 
     const dds::StreamTiming timing{from_ms(cfg.deadline_ms), from_ms(cfg.lease_ms)};
+    dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant participant(opts, "collision");
     dds::Writer<msg::ConstraintBlock> writer(
         participant, participant.topic_name(dds::topics::constraint_blocks), dds::stream_writer_qos(timing));

@@ -12,7 +12,8 @@ add_library(hqp_dds_common STATIC
   src/graph.cpp
   src/json.cpp
   src/samples.cpp
-  src/registry.cpp)
+  src/registry.cpp
+  src/realtime.cpp)
 target_include_directories(hqp_dds_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hqp_dds_common PUBLIC hqp_idl fastrtps fastcdr PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(hqp_dds_common PRIVATE

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli_args.hpp"
+#include "hqp_dds/realtime.hpp"
 #include "control_loop.hpp"
 #include "hqp/geometry/srdf.hpp"
 #include "hqp_dds/log.hpp"
@@ -18,7 +19,7 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 const char* kUsage =
-    "usage: robot_state [DDS options] [--config FILE] [options]\n"
+    "usage: robot_state [DDS options] [--config FILE] [options] [--rt-priority N] [--mlockall]\n"
     "  --config FILE              JSON settings (components/config/robot_state_*.json); flags override it\n"
     "  --urdf FILE                robot model\n"
     "  --srdf FILE                SRDF with group_state postures\n"
@@ -67,10 +68,13 @@ int run(int argc, char** argv) {
   install_shutdown_handlers();
   dds::DdsOptions opts;
   RobotStateConfig cfg;
+  dds::RealtimeOptions realtime;
   try {
-    tools::CliArgs args(dds::parse_dds_flags(argc, argv, opts));
+    std::vector<std::string> rest = dds::parse_dds_flags(argc, argv, opts);
+    realtime = dds::parse_realtime_flags(rest);
+    tools::CliArgs args(rest);
     if (args.flag("--help", "-h")) {
-      std::cout << kUsage << dds::dds_flags_help();
+      std::cout << kUsage << dds::realtime_flags_help() << dds::dds_flags_help();
       return 0;
     }
     if (auto file = args.value("--config")) load_robot_state_config(*file, cfg);
@@ -102,6 +106,7 @@ int run(int argc, char** argv) {
 
     const dds::StreamTiming timing{from_ms(cfg.deadline_ms), from_ms(cfg.lease_ms)};
     CommandInput commands(layout);  // outlives the reader that calls it
+    dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant participant(opts, "robot_state");
     dds::Writer<msg::RobotState> state_writer(
         participant, participant.topic_name(dds::topics::robot_state), dds::stream_writer_qos(timing));

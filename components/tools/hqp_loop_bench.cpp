@@ -23,6 +23,7 @@
 #include "hqp_dds/endpoints.hpp"
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/qos.hpp"
+#include "hqp_dds/realtime.hpp"
 #include "hqp_dds/shutdown.hpp"
 #include "hqp_dds/topics.hpp"
 
@@ -32,7 +33,7 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 const char* kUsage =
-    "usage: hqp-loop-bench [DDS options] [--duration S] [--rate HZ] [--wait S]\n"
+    "usage: hqp-loop-bench [DDS options] [--duration S] [--rate HZ] [--wait S] [--rt-priority N] [--mlockall]\n"
     "  --duration S  measurement window (default 60)\n"
     "  --rate HZ     nominal state rate, for the missed-period count (default 1000)\n"
     "  --wait S      how long to wait for the graph's first command (default 20)\n"
@@ -113,10 +114,13 @@ int run(int argc, char** argv) {
   install_shutdown_handlers();
   dds::DdsOptions opts;
   double duration_s = 60, rate = 1000, wait_s = 20;
+  dds::RealtimeOptions realtime;
   try {
-    CliArgs args(dds::parse_dds_flags(argc, argv, opts));
+    std::vector<std::string> rest = dds::parse_dds_flags(argc, argv, opts);
+    realtime = dds::parse_realtime_flags(rest);
+    CliArgs args(rest);
     if (args.flag("--help", "-h")) {
-      std::cout << kUsage << dds::dds_flags_help();
+      std::cout << kUsage << dds::realtime_flags_help() << dds::dds_flags_help();
       return 0;
     }
     duration_s = args.number("--duration", 60);
@@ -129,6 +133,7 @@ int run(int argc, char** argv) {
     return 2;
   }
   try {
+    dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant p(opts, "hqp-loop-bench");
     Recorder<msg::RobotState> states(+[](const msg::RobotState& m, Rec& r) {
       r.seq = m.seq();

@@ -10,6 +10,7 @@
 #include "hqp_dds/json.hpp"
 #include "hqp_dds/participant.hpp"
 #include "hqp_dds/qos.hpp"
+#include "hqp_dds/realtime.hpp"
 #include "hqp_dds/registry.hpp"
 #include "hqp_dds/samples.hpp"
 #include "hqp_dds/topics.hpp"
@@ -48,6 +49,24 @@ TEST(Options, FlagsOverrideEnvironment) {
   ::unsetenv("HQP_NAMESPACE");
   const char* bad[] = {"prog", "--namespace", "/x"};
   EXPECT_THROW(parse_dds_flags(3, const_cast<char**>(bad), o), std::invalid_argument);
+}
+
+TEST(Realtime, FlagsAreTakenOutAndChecked) {
+  std::vector<std::string> args{"--stack", "s.json", "--rt-priority", "70", "--mlockall", "--cold"};
+  const RealtimeOptions rt = parse_realtime_flags(args);
+  EXPECT_EQ(rt.priority, 70);
+  EXPECT_TRUE(rt.lock_memory);
+  EXPECT_EQ(args, (std::vector<std::string>{"--stack", "s.json", "--cold"}));
+  std::vector<std::string> none{"--duration", "1"};
+  EXPECT_EQ(parse_realtime_flags(none).priority, 0);
+  EXPECT_FALSE(parse_realtime_flags(none).lock_memory);
+  for (const char* bad : {"0", "100", "x", "5x", "-3"}) {
+    std::vector<std::string> a{"--rt-priority", bad};
+    EXPECT_THROW(parse_realtime_flags(a), std::invalid_argument) << bad;
+  }
+  std::vector<std::string> missing{"--rt-priority"};
+  EXPECT_THROW(parse_realtime_flags(missing), std::invalid_argument);
+  EXPECT_TRUE(apply_realtime({}));  // nothing asked: nothing changed, nothing refused
 }
 
 TEST(Profile, EveryProfileKeepsUdpOnLoopback) {

@@ -7,6 +7,7 @@
 #include "hqp_controller/controller.hpp"
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/options.hpp"
+#include "hqp_dds/realtime.hpp"
 #include "hqp_dds/shutdown.hpp"
 #include "solver_node.hpp"
 
@@ -14,7 +15,8 @@ namespace {
 
 const char* kUsage =
     "usage: hqp_solver [--stack FILE] [--mode latest|synchronous] [--sync-timeout-ms MS]\n"
-    "                  [--deadline-ms MS] [--lease-ms MS] [--cold] [--check] [DDS options]\n"
+    "                  [--deadline-ms MS] [--lease-ms MS] [--cold] [--check]\n"
+    "                  [--rt-priority N] [--mlockall] [DDS options]\n"
     "\n"
     "Subscribes to rt/<ns>/robot_state, rt/<ns>/constraint_blocks and rt/<ns>/task_targets; on\n"
     "each state solves the stack of FILE and publishes rt/<ns>/joint_velocity_command (state_seq =\n"
@@ -81,14 +83,17 @@ int main(int argc, char** argv) {
   hqp::log::set_program("hqp_solver");
   Args args;
   hqp::solver_node::NodeOptions options;
+  hqp::dds::RealtimeOptions realtime;
   try {
-    args = parse(hqp::dds::parse_dds_flags(argc, argv, options.dds));
+    std::vector<std::string> rest = hqp::dds::parse_dds_flags(argc, argv, options.dds);
+    realtime = hqp::dds::parse_realtime_flags(rest);
+    args = parse(rest);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hqp_solver: %s\n%s", e.what(), kUsage);
     return 2;
   }
   if (args.help) {
-    std::printf("%s\n%s", kUsage, hqp::dds::dds_flags_help());
+    std::printf("%s\n%s%s", kUsage, hqp::dds::realtime_flags_help(), hqp::dds::dds_flags_help());
     return 0;
   }
   try {
@@ -106,6 +111,7 @@ int main(int argc, char** argv) {
     options.timing.deadline = std::chrono::microseconds(static_cast<long>(args.deadline_ms * 1e3));
     options.timing.liveliness_lease = std::chrono::microseconds(static_cast<long>(args.lease_ms * 1e3));
     hqp::install_shutdown_handlers();
+    hqp::dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     hqp::solver_node::SolverNode node(std::move(stack), options);
     return node.run();
   } catch (const std::exception& e) {

@@ -119,8 +119,9 @@ void SolverNode::waitForBlocks(std::uint64_t seq) {
   }
 }
 
-void SolverNode::cycle(const msg::RobotState& state, double received) {
+void SolverNode::cycle(const msg::RobotState& state, double received, double state_age_us) {
   const auto& cfg = controller_.config();
+  const double t_start = CycleTiming::monotonicUs(), cpu_start = CycleTiming::threadCpuUs();
   try {
     if (!controller_.wireOrderIs(state.name())) {
       controller_.setWireJointOrder(state.name());
@@ -136,10 +137,13 @@ void SolverNode::cycle(const msg::RobotState& state, double received) {
   }
   if (cfg.timing.mode == controller::TimingMode::kSynchronous) waitForBlocks(state.seq());
   tracker_.select(now(), cfg.timing.mode, state.seq(), blocks_);
+  const double t_selected = CycleTiming::monotonicUs();
 
   controller_.setConfiguration(q_);
   controller_.assemble(blocks_.input);
+  const double t_assembled = CycleTiming::monotonicUs();
   const Result& r = controller_.solve();
+  const double t_solved = CycleTiming::monotonicUs();
   const bool solved = r.status == Status::Optimal || r.status == Status::MaxIterations;
   const bool hold = blocks_.hold || !solved;
   std::string text = toString(r.status);
@@ -153,7 +157,17 @@ void SolverNode::cycle(const msg::RobotState& state, double received) {
   command_.seq(++command_seq_);
   fillCommand(controller_, hold ? nullptr : &r.u, state.seq(), command_);
   command_writer_.write(command_);
+  const double t_commanded = CycleTiming::monotonicUs();
   publishDiagnostics(state, blocks_, &r, text, received);
+  const double t_end = CycleTiming::monotonicUs();
+  timing_.add(CycleTiming::kStateAge, state_age_us);
+  timing_.add(CycleTiming::kSelect, t_selected - t_start);
+  timing_.add(CycleTiming::kAssemble, t_assembled - t_selected);
+  timing_.add(CycleTiming::kSolve, t_solved - t_assembled);
+  timing_.add(CycleTiming::kCommand, t_commanded - t_solved);
+  timing_.add(CycleTiming::kDiagnostics, t_end - t_commanded);
+  timing_.add(CycleTiming::kCycle, t_end - t_start);
+  timing_.add(CycleTiming::kCpu, CycleTiming::threadCpuUs() - cpu_start);
 }
 
 void SolverNode::publishDiagnostics(const msg::RobotState& state, const controller::BlockTracker::Cycle& blocks,
@@ -191,11 +205,12 @@ int SolverNode::run() {
     drainBlocks();
     checkLiveliness();
     bool got = false;
-    double received = 0;
+    double received = 0, age_us = 0;
     while (state_reader_.take(state_)) {  // keep the newest: an older state is worthless
       got = true;
       received = now();
     }
+    if (got) age_us = (dds::to_seconds(dds::now_stamp()) - dds::to_seconds(state_.header().stamp())) * 1e6;
     if (got) {
       last_state = received;
       if (state_missing_logged || !state_ok_logged_) {
@@ -203,7 +218,7 @@ int SolverNode::run() {
         state_missing_logged = false;
         state_ok_logged_ = true;
       }
-      cycle(state_, received);
+      cycle(state_, received, age_us);
       last_state = now();  // a synchronous wait is not a missing state
     } else if (state_ok_logged_ && !state_missing_logged && now() - last_state > state_deadline) {
       log::warn("no robot state for ", (now() - last_state) * 1e3, " ms: no command until it comes back");
@@ -211,6 +226,8 @@ int SolverNode::run() {
     }
   }
   log::info("shutting down after ", cycle_seq_, " cycles");
+  if (timing_.cycles() > 0)
+    log::info("cycle timing over ", timing_.cycles(), " cycles [us, median/p99/max]: ", timing_.summary());
   return 0;
 }
 

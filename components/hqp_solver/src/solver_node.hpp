@@ -15,6 +15,7 @@
 #include "hqp_controller/controller.hpp"
 #include "hqp_dds/endpoints.hpp"
 #include "hqp_dds/qos.hpp"
+#include "cycle_timing.hpp"
 
 namespace hqp::solver_node {
 
@@ -37,7 +38,7 @@ class SolverNode {
   void drainBlocks();
   void checkLiveliness();
   void drainTargets();
-  void cycle(const msg::RobotState& state, double received);
+  void cycle(const msg::RobotState& state, double received, double state_age_us);
   void waitForBlocks(std::uint64_t state_seq);
   void publishDiagnostics(const msg::RobotState& state, const controller::BlockTracker::Cycle& blocks,
                           const Result* result, const std::string& status_text, double received);
@@ -68,6 +69,7 @@ class SolverNode {
   Eigen::VectorXd q_;
   std::uint64_t command_seq_ = 0;
   std::uint64_t cycle_seq_ = 0;
+  CycleTiming timing_;  // per-phase histograms, logged once at exit
 
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::set<std::string>> ids_of_writer_;
   std::set<std::string> logged_;

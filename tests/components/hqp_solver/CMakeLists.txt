@@ -1,13 +1,17 @@
 # hqp_solver tests.
 #   hqp_controller_core: the DDS-free core (stack files, task rows vs finite differences, level
-#                        layout, block timing rules, TALOS closed loop)
+#                        layout, block timing rules, TALOS closed loop, cycle cost: no heap
+#                        allocation once sized, assemble/solve times printed)
 #   hqp_solver_process:  the hqp_solver process against a fake state publisher (the test itself)
 add_executable(test_hqp_controller
   test_stack_config.cpp
   test_task_rows.cpp
   test_block_tracker.cpp
-  test_closed_loop.cpp)
+  test_closed_loop.cpp
+  test_cycle_cost.cpp
+  ${CMAKE_SOURCE_DIR}/solver/bench/alloc_counter.cpp)
 target_link_libraries(test_hqp_controller PRIVATE hqp_controller GTest::gtest_main)
+target_include_directories(test_hqp_controller PRIVATE ${CMAKE_SOURCE_DIR}/solver/bench)
 target_compile_definitions(test_hqp_controller PRIVATE
   HQP_TALOS_STACK_FILE="${CMAKE_SOURCE_DIR}/components/config/talos_stack.json")
 add_test(NAME hqp_controller_core COMMAND test_hqp_controller)
