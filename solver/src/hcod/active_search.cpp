@@ -1,22 +1,14 @@
 #include "active_search.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <Eigen/Cholesky>
 
 #include "decomposition.hpp"
+#include "stopwatch.hpp"
 
 namespace hqp::detail {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double usSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-}
-
-}  // namespace
 
 ActiveSearch::ActiveSearch(Workspace& ws, const SolverOptions& options, bool use_memory)
     : ws_(ws), opt_(options), use_memory_(use_memory) {

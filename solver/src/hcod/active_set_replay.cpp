@@ -7,20 +7,14 @@
 // and one back-substitution per stage, and no active-set iteration. At the
 // first stage that fails, the stages above it are kept (decomposition and
 // point) and the search resumes there with the remembered rows as its guess.
-#include <chrono>
 #include <algorithm>
 #include <cmath>
 
 #include "active_search.hpp"
 #include "decomposition.hpp"
+#include "stopwatch.hpp"
 
 namespace hqp::detail {
-namespace {
-using Clock = std::chrono::steady_clock;
-double usSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-}
-}  // namespace
 
 bool ActiveSearch::loadRemembered(int b, int max_level) {
   Block& B = ws_.blocks[b];
