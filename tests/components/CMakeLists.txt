@@ -63,8 +63,9 @@ if(TARGET robot_state AND TARGET collision)
 
   # collision's block builder and config without DDS traffic (plane / witness rows, row names,
   # no allocation after warm-up).
-  add_executable(test_damper_block test_damper_block.cpp)
+  add_executable(test_damper_block test_damper_block.cpp ${CMAKE_SOURCE_DIR}/tests/support/operator_new_counter.cpp)
   target_link_libraries(test_damper_block PRIVATE hqp_collision_block GTest::gtest_main)
+  target_include_directories(test_damper_block PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   add_test(NAME component_collision_block COMMAND test_damper_block)
   set_tests_properties(component_collision_block PROPERTIES LABELS "components" TIMEOUT 180)
 

@@ -4,12 +4,10 @@
 // operator new; the config keys damper_rows / max_rows_per_pair.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <new>
 #include <set>
 
 #include <unistd.h>
@@ -19,18 +17,7 @@
 #include "hqp/geometry/kinematics.hpp"
 #include "hqp/geometry/srdf.hpp"
 #include "state_layout.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "operator_new_counter.hpp"
 
 namespace {
 
@@ -220,14 +207,14 @@ TEST(DamperBlock, BuildDoesNotAllocateAfterWarmUp) {
     std::string why;
     std::vector<uint32_t> rows(3 * states.size());
     for (const RobotState& st : states) ASSERT_TRUE(b.build(st, blk, &why)) << why;  // warm-up
-    const long before = g_allocations.load();
+    const long before = hqp::test::operatorNewCount();
     size_t i = 0;
     for (int pass = 0; pass < 3; ++pass)
       for (const RobotState& st : states) {
         b.build(st, blk, &why);
         rows[i++] = blk.rows();
       }
-    const long allocations = g_allocations.load() - before;
+    const long allocations = hqp::test::operatorNewCount() - before;
     EXPECT_GE(std::set<uint32_t>(rows.begin(), rows.end()).size(), 2u) << "the motion does not change the row count";
     EXPECT_EQ(allocations, 0);
   }

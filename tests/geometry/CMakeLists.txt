@@ -16,6 +16,10 @@ foreach(src ${HQP_GEOMETRY_TESTS})
     HQP_ROBOTS_DIR="${HQP_ROBOTS_DIR}"
     HQP_SHARED_ROBOTS_DIR="${HQP_SHARED_ROBOTS_DIR}"
     HQP_GEOMETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(name STREQUAL "test_no_allocation")
+    target_sources(geometry_${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/operator_new_counter.cpp)
+    target_include_directories(geometry_${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  endif()
   gtest_discover_tests(geometry_${name} TEST_PREFIX "geometry." DISCOVERY_TIMEOUT 60)
 endforeach()
 

@@ -1,26 +1,13 @@
 // Repeated FK, frame Jacobians and CoM Jacobian calls do not allocate (operator new counted).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 
 #include "hqp/geometry/distance.hpp"
 #include "hqp/geometry/kinematics.hpp"
 #include "hqp/geometry/srdf.hpp"
 #include "robots.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "operator_new_counter.hpp"
 
 using namespace hqp::geometry;
 
@@ -31,7 +18,7 @@ TEST(NoAllocation, KinematicsLoop) {
   Matrix6X J(6, m.nv);
   const Eigen::VectorXd q = randomConfiguration(m, 5);
   const int frames[] = {m.frameId("leg_left_6_link"), m.frameId("arm_right_7_link")};
-  const long before = g_allocations.load();
+  const long before = hqp::test::operatorNewCount();
   for (int it = 0; it < 100; ++it) {
     forwardKinematics(m, d, q);
     for (int f : frames) {
@@ -40,9 +27,9 @@ TEST(NoAllocation, KinematicsLoop) {
     }
     centerOfMassJacobian(m, d);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(hqp::test::operatorNewCount() - before, 0);
   std::vector<int> probe(3);  // the counter works
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(hqp::test::operatorNewCount() - before, 0);
 }
 
 // The self-collision pass calls no operator new while no pair penetrates: TALOS at half_sitting.
@@ -62,21 +49,21 @@ TEST(NoAllocation, SelfCollisionPassWithoutPenetration) {
   const int n = computeDistances(m, d, c, cd, opt);
   ASSERT_GT(n, 0);
   for (int k = 0; k < n; ++k) ASSERT_GT(cd.distances[k].distance, 0.0);
-  const long before = g_allocations.load();
+  const long before = hqp::test::operatorNewCount();
   for (int it = 0; it < 20; ++it) computeDistances(m, d, c, cd, opt);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(hqp::test::operatorNewCount() - before, 0);
   // The damper rows from the distances, supporting-plane rows included (preallocated buffers).
   DamperParams p;
   PlaneDamperOptions po;
   Eigen::MatrixXd A(static_cast<Eigen::Index>(n) * po.max_rows_per_pair, m.nv);
   Eigen::VectorXd lb(A.rows());
   std::vector<PlaneRowInfo> info(static_cast<size_t>(A.rows()));
-  const long before_rows = g_allocations.load();
+  const long before_rows = hqp::test::operatorNewCount();
   int rows = 0;
   for (int it = 0; it < 20; ++it) {
     rows = fillPlaneDamperRows(m, d, c, cd, p, po, A, lb, info.data());
     fillDamperRows(cd, p, A, lb);
   }
-  EXPECT_EQ(g_allocations.load() - before_rows, 0);
+  EXPECT_EQ(hqp::test::operatorNewCount() - before_rows, 0);
   EXPECT_GT(rows, 0);
 }
