@@ -13,6 +13,7 @@
 
 #include "child_process.hpp"
 #include "component_support.hpp"
+#include "expect_block_rows.hpp"
 #include "hqp/geometry/collision_model.hpp"
 #include "hqp/geometry/distance.hpp"
 #include "hqp/geometry/kinematics.hpp"
@@ -188,25 +189,7 @@ TEST(Collision, BlockRowsMatchGeometryForTheState) {
   EXPECT_EQ(b.state_seq(), answered.seq());
   EXPECT_EQ(b.header().stamp().sec(), answered.header().stamp().sec());
   EXPECT_EQ(b.header().stamp().nanosec(), answered.header().stamp().nanosec());
-  EXPECT_EQ(b.cols(), static_cast<uint32_t>(model.nv));
-  ASSERT_EQ(b.rows(), expected.size());
-  ASSERT_EQ(b.J().size(), static_cast<size_t>(b.rows()) * b.cols());
-  ASSERT_EQ(b.lb().size(), b.rows());
-  ASSERT_EQ(b.ub().size(), b.rows());
-  ASSERT_EQ(b.row_names().size(), b.rows());
-  std::set<std::string> names;
-  for (uint32_t r = 0; r < b.rows(); ++r) {
-    const std::string& name = b.row_names()[r];
-    names.insert(name);
-    const auto it = expected.find(name);
-    ASSERT_NE(it, expected.end()) << "unexpected row " << name;
-    EXPECT_NEAR(b.lb()[r], it->second.lb, 1e-9) << name;
-    EXPECT_EQ(b.ub()[r], std::numeric_limits<double>::infinity()) << name;
-    for (uint32_t c = 0; c < b.cols(); ++c) {
-      EXPECT_NEAR(b.J()[r * b.cols() + c], it->second.J[c], 1e-9) << name << " col " << c;
-    }
-  }
-  EXPECT_EQ(names.size(), expected.size()) << "duplicate row names";
+  expectBlockRows(b, expected, model.nv, 1e-9);
 }
 
 TEST(Collision, PublishesAnEmptyBlockWhenNothingIsInRange) {

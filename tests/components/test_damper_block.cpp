@@ -14,6 +14,7 @@
 
 #include "collision_config.hpp"
 #include "damper_block.hpp"
+#include "expect_block_rows.hpp"
 #include "hqp/geometry/kinematics.hpp"
 #include "hqp/geometry/srdf.hpp"
 #include "state_layout.hpp"
@@ -96,25 +97,6 @@ std::map<std::string, Row> expected(const Talos& t, const Eigen::VectorXd& q, co
   return out;
 }
 
-void expect_block_equals(const ConstraintBlock& b, const std::map<std::string, Row>& rows, int nv) {
-  ASSERT_EQ(b.rows(), rows.size());
-  ASSERT_EQ(b.cols(), static_cast<uint32_t>(nv));
-  ASSERT_EQ(b.J().size(), static_cast<size_t>(b.rows()) * b.cols());
-  ASSERT_EQ(b.lb().size(), b.rows());
-  ASSERT_EQ(b.ub().size(), b.rows());
-  ASSERT_EQ(b.row_names().size(), b.rows());
-  std::set<std::string> names;
-  for (uint32_t r = 0; r < b.rows(); ++r) {
-    const std::string& name = b.row_names()[r];
-    EXPECT_TRUE(names.insert(name).second) << "duplicate row name " << name;
-    const auto it = rows.find(name);
-    ASSERT_NE(it, rows.end()) << "unexpected row " << name;
-    EXPECT_NEAR(b.lb()[r], it->second.lb, 1e-12) << name;
-    EXPECT_EQ(b.ub()[r], std::numeric_limits<double>::infinity()) << name;
-    for (uint32_t c = 0; c < b.cols(); ++c) EXPECT_NEAR(b.J()[r * b.cols() + c], it->second.J[c], 1e-12) << name;
-  }
-}
-
 TEST(DamperBlock, PlaneAndWitnessRowsEqualGeometryAlongAMotion) {
   const Talos t;
   const geo::DamperParams p{0.05, 0.005, 0.8};
@@ -133,10 +115,10 @@ TEST(DamperBlock, PlaneAndWitnessRowsEqualGeometryAlongAMotion) {
     const RobotState st = t.state(q);
     std::string why;
     ASSERT_TRUE(bw.build(st, blk, &why)) << why;
-    expect_block_equals(blk, expected(t, q, p, witness), t.model.nv);
+    expectBlockRows(blk, expected(t, q, p, witness), t.model.nv, 1e-12);
     const uint32_t witness_rows = blk.rows();
     ASSERT_TRUE(bp.build(st, blk, &why)) << why;
-    expect_block_equals(blk, expected(t, q, p, plane), t.model.nv);
+    expectBlockRows(blk, expected(t, q, p, plane), t.model.nv, 1e-12);
     EXPECT_EQ(blk.id(), "self_collision");
     EXPECT_EQ(blk.level(), 2);
     EXPECT_GE(blk.rows(), witness_rows);
