@@ -51,7 +51,7 @@ Status ActiveSearch::run() {
   const int stages = has_inequalities_ ? ws_.levels + 1 : ws_.levels;
   // With the time warm start, the remembered active set is replayed first
   // (active_set_replay.cpp); the search solves the stages it could not certify.
-  const int first = use_memory_ ? replayRemembered(0) : 0;
+  const int first = use_memory_ ? replayRemembered() : 0;
   if (first == stages) return Status::Optimal;
   for (int k = first; k < ws_.levels; ++k) {
     const Status s = solveLevel(k);
@@ -79,16 +79,7 @@ void ActiveSearch::initialOwnRows(int k) {
     r.block = ownBlock(k);
     own.rows.push_back(g);
   }
-  if (!use_memory_) return;
-  for (const RememberedRow& m : ws_.memory[ownBlock(k)]) {
-    const int g = findRow(k, m.id);
-    if (g < 0 || ws_.rows[g].block >= 0 || ws_.rows[g].equality) continue;
-    RowInfo& r = ws_.rows[g];
-    if ((m.side < 0 && r.lb == -kInf) || (m.side > 0 && r.ub == kInf)) continue;
-    r.side = m.side;
-    r.block = ownBlock(k);
-    own.rows.push_back(g);
-  }
+  if (use_memory_) loadRemembered(ownBlock(k), k);  // capacity: the level's rows
 }
 
 bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
@@ -103,17 +94,7 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
   const int own = last == pre ? -1 : last;
   const int kmax = std::min(k, ws_.levels - 1);
   const auto t0 = Clock::now();
-  for (const RememberedRow& m : ws_.memory[pre]) {
-    if (m.level >= std::min(k, ws_.levels)) continue;
-    const int g = findRow(m.level, m.id);
-    if (g < 0 || ws_.rows[g].block >= 0 || ws_.rows[g].equality) continue;
-    if (P.m() >= static_cast<int>(P.rows.capacity())) break;
-    RowInfo& r = ws_.rows[g];
-    if ((m.side < 0 && r.lb == -kInf) || (m.side > 0 && r.ub == kInf)) continue;
-    r.side = m.side;
-    r.block = pre;
-    P.rows.push_back(g);
-  }
+  loadRemembered(pre, k - 1);  // stops at the block's preallocated size
   if (P.m() > 0) buildBlock(ws_, pre, pre == 0 ? 0 : blockEnd(ws_, pre - 1), opt_.rank_threshold, /*drop_dependent=*/true);
   if (P.m() == 0) {
     ws_.t_warm += usSince(t0);
@@ -425,7 +406,6 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) 
 
 void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {
   RowInfo& r = ws_.rows[g];
-
   r.side = side;
   const auto t0 = Clock::now();
   if (own >= 0 && r.level == k) {
@@ -461,7 +441,6 @@ void ActiveSearch::deactivate(int g, int own) {
     if (B.r == rank_before - 1) passFreedColumn(ws_, b, last, opt_.rank_threshold);
     else rebuildBlocks(ws_, b + 1, last, opt_.rank_threshold);
   }
-
   ws_.t_decomposition += usSince(t0);
 }
 

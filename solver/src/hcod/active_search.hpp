@@ -23,15 +23,15 @@ class ActiveSearch {
 
  private:
   Status solveLevel(int k);  ///< k == levels: the minimum-norm stage
-  /// Decomposes the remembered active set of the stages from first_stage on
-  /// (the stages above are solved, ws.u is their optimum) and certifies its
+  /// Decomposes the remembered active set of every stage and certifies its
   /// solution (active_set_replay.cpp). Returns the first stage the search
   /// must still solve: all stages when the remembered set is optimal;
   /// otherwise the blocks from that stage on are left empty and ws.u is the
   /// optimum of the stages before it.
-  int replayRemembered(int first_stage);
+  int replayRemembered();
   /// Appends the remembered rows of block b (levels <= max_level) that still
-  /// exist; false when the block's preallocated size would be exceeded.
+  /// exist and are not active yet; stops and returns false when the block's
+  /// preallocated size would be exceeded.
   bool loadRemembered(int b, int max_level);
   /// Lowest level with a row outside the own blocks (inactive, or a hard row
   /// of a pre block) beyond its bounds at ws.u, among levels 0..levels-1;

@@ -1,12 +1,12 @@
 // Time warm start, first try (paper Sec. XI; IJRR 2014 Sec. 5): along a smooth
 // trajectory the optimal active set rarely changes from one control step to
 // the next. The remembered active set of every stage is decomposed at once and
-// its solution certified stage by stage with the very tests that end a stage
-// of the search (primal feasibility of the inactive rows, sign of the
-// multipliers, eq. 38-39). When every stage passes, the solve costs one HCOD
-// and one back-substitution per stage, and no active-set iteration. At the
-// first stage that fails, the stages above it are kept (decomposition and
-// point) and the search resumes there with the remembered rows as its guess.
+// its solution certified with the tests that end a stage of the search (signs
+// of the multipliers, eq. 38-39, stage by stage; feasibility of every row
+// outside the own blocks at the final point). When it passes, the solve costs
+// one HCOD and one back-substitution per stage. Otherwise the longest prefix
+// of certified stages whose point keeps their rows is kept (decomposition and
+// point) and the search resumes after it, the remembered rows as its guess.
 #include <algorithm>
 #include <cmath>
 
@@ -58,17 +58,14 @@ void ActiveSearch::clearBlocksFrom(int first) {
   }
 }
 
-int ActiveSearch::replayRemembered(int first_stage) {
+int ActiveSearch::replayRemembered() {
   const auto t0 = Clock::now();
   const int p = ws_.levels;
   const int stages = has_inequalities_ ? p + 1 : p;
-  // ws.u is the optimum of the stages above first_stage (0 at the start).
-  ws_.d = ws_.u;
   // Own blocks: the level's equalities (always active) and its remembered
-  // inequality rows; pre blocks: the remembered hard rows of higher levels
-  // (rows already active above are skipped).
+  // inequality rows; pre blocks: the remembered hard rows of higher levels.
   bool loaded = true;
-  for (int k = first_stage; k < p && loaded; ++k) {
+  for (int k = 0; k < p && loaded; ++k) {
     loaded = loaded && loadRemembered(preBlock(k), k - 1);
     Block& own = ws_.blocks[ownBlock(k)];
     for (int g = ws_.level_offset[k]; g < ws_.level_offset[k + 1]; ++g) {
@@ -81,16 +78,14 @@ int ActiveSearch::replayRemembered(int first_stage) {
     loaded = loaded && loadRemembered(ownBlock(k), k);
   }
   loaded = loaded && loadRemembered(preBlock(p), p - 1);
-  const int first_block = preBlock(first_stage);
-  const int last_block = preBlock(p);
-  if (loaded) rebuildBlocks(ws_, first_block, last_block, opt_.rank_threshold);
+  if (loaded) rebuildBlocks(ws_, 0, preBlock(p), opt_.rank_threshold);
   ws_.t_decomposition += usSince(t0);
 
   const auto t1 = Clock::now();
   if (!loaded) {
-    clearBlocksFrom(first_block);
+    clearBlocksFrom(0);
     ws_.t_warm += usSince(t1);
-    return first_stage;
+    return 0;
   }
   // The stages are replayed in order (eq. 31, block by block). Stage k is
   // certified when its multipliers have the right signs (eq. 38-39, the test
@@ -98,7 +93,7 @@ int ActiveSearch::replayRemembered(int first_stage) {
   // the final point keeps every row outside the own blocks (inactive rows, and
   // hard rows of pre blocks: a dependent hard row is held by the point that
   // activated it, not by the decomposition).
-  int certified = first_stage;
+  int certified = 0;
   for (; certified < stages; ++certified) {
     const int k = certified;
     current_level_ = k;
@@ -120,9 +115,10 @@ int ActiveSearch::replayRemembered(int first_stage) {
   // rows of levels <= k is kept: u_k is then optimal for levels 0..k at once,
   // a valid start for the search of stage k + 1. (A level's point is not
   // unique: an infeasible u_k does not condemn the stages below it.)
-  int resume = first_stage;
-  ws_.u = ws_.d;
-  for (int k = first_stage; k < std::min(certified, p); ++k) {
+  int resume = 0;
+  ws_.u.setZero();
+  ws_.d.setZero();  // u of the kept prefix
+  for (int k = 0; k < std::min(certified, p); ++k) {
     computeTarget(preBlock(k), ownBlock(k));
     ws_.u = ws_.ustar;
     if (firstInfeasibleLevel(k + 1) == k + 1) {

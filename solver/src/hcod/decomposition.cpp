@@ -327,12 +327,8 @@ bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
     if (e == 0.0) continue;
     const double rho = planeNorm(a, e);
     const double c = a / rho, s = e / rho;
-    for (int i = p; i < nl; ++i) {
-      const double x = B.L(i, p), y = i == p ? e : B.L(i, p + 1);
-      B.L(i, p) = c * x + s * y;
-      B.L(i, p + 1) = -s * x + c * y;
-    }
-    B.L(p, p + 1) = 0.0;
+    rotate(B.L.col(p).segment(p, nl - p), B.L.col(p + 1).segment(p, nl - p), c, s);
+    B.L(p, p + 1) = 0.0;  // exactly
     rotate(ws.Y.col(B.c0 + p), ws.Y.col(B.c0 + p + 1), c, s);
   }
   B.r = nl;
@@ -341,8 +337,8 @@ bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
   return true;
 }
 
-/// Refactorises block b inside its own r columns from its current rows
-/// (coordinates W L), e.g. after a rank loss.
+/// Refactorises block B inside its first r_columns columns from its current
+/// rows (coordinates W L), after a rank loss.
 void refactorizeInPlace(Workspace& ws, Block& B, int r_columns, double threshold) {
   const int m = B.m();
   const int r = B.r;
@@ -428,11 +424,7 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
       const double a = B.L(j, j), e = xl[j];
       const double rho = e == 0.0 ? 1.0 : planeNorm(a, e);
       const double c = e == 0.0 ? 1.0 : a / rho, s = e == 0.0 ? 0.0 : e / rho;
-      for (int i = j; i < r; ++i) {
-        const double lij = B.L(i, j), xi = xl[i];
-        B.L(i, j) = c * lij + s * xi;
-        xl[i] = -s * lij + c * xi;
-      }
+      rotate(B.L.col(j).segment(j, r - j), xl.segment(j, r - j), c, s);
       // Physical columns: f + j holds f, f + j + 1 holds the block's column j.
       double* yfree = ws.Y.col(f + j).data();
       double* ycol = ws.Y.col(f + j + 1).data();
