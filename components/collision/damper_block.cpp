@@ -1,7 +1,6 @@
 #include "damper_block.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <limits>
 #include <utility>
 
@@ -14,21 +13,6 @@ namespace {
 Eigen::Index capacity(const geometry::CollisionModel& collision, const DamperRows& rows) {
   const Eigen::Index per_pair = rows.plane ? std::max(1, rows.options.max_rows_per_pair) : 1;
   return static_cast<Eigen::Index>(collision.pairs.size()) * per_pair;
-}
-
-// "bodyA|bodyB", and for a plane row ":<guest>v<vertex>", written into s (no temporary string:
-// once s has the capacity, no allocation).
-void write_name(std::string& s, const std::string& a, const std::string& b, int guest, int vertex) {
-  s.assign(a);
-  s += '|';
-  s += b;
-  if (guest == 0) return;
-  char buf[16];
-  buf[0] = ':';
-  buf[1] = static_cast<char>('0' + guest);
-  buf[2] = 'v';
-  const auto res = std::to_chars(buf + 3, buf + sizeof buf, vertex);
-  s.append(buf, res.ptr);
 }
 
 }  // namespace
@@ -78,12 +62,7 @@ bool DamperBlockBuilder::build(const hqp_msgs::msg::RobotState& state,
     rows = geometry::fillPlaneDamperRows(model_, data_, collision_, cdata_, params_, rows_.options, A_, lb_,
                                          info_.data());
   } else {
-    rows = geometry::fillDamperRows(cdata_, params_, A_, lb_);
-    // fillDamperRows' order: the active distances with d <= d_i, in sequence.
-    int r = 0;
-    for (int k = 0; k < cdata_.num_active && r < rows; ++k) {
-      if (cdata_.distances[k].distance <= params_.d_i) info_[static_cast<size_t>(r++)] = {k, 0, -1};
-    }
+    rows = geometry::fillDamperRows(cdata_, params_, A_, lb_, info_.data());
   }
 
   out.id(identity_.id);
@@ -105,10 +84,7 @@ bool DamperBlockBuilder::build(const hqp_msgs::msg::RobotState& state,
   }
   for (int r = 0; r < rows; ++r) {
     out.lb()[r] = lb_[r];
-    const geometry::PlaneRowInfo& in = info_[static_cast<size_t>(r)];
-    const geometry::CollisionPair& pair = collision_.pairs[cdata_.distances[in.distance].pair];
-    write_name(out.row_names()[r], collision_.bodies[pair.first].name, collision_.bodies[pair.second].name,
-               in.guest, in.vertex);
+    geometry::writeDamperRowName(out.row_names()[r], collision_, cdata_, info_[static_cast<size_t>(r)]);
   }
   return true;
 }

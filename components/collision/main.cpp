@@ -47,17 +47,7 @@ void apply_flags(tools::CliArgs& args, CollisionConfig& cfg) {
   cfg.damper.d_s = args.number("--d-s", cfg.damper.d_s);
   cfg.damper.xi = args.number("--xi", cfg.damper.xi);
   if (auto v = args.value("--damper-rows")) set_damper_rows(cfg, *v);
-  if (auto v = args.value("--max-rows-per-pair")) {
-    size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(*v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != v->size()) throw std::invalid_argument("bad integer for --max-rows-per-pair: " + *v);
-    cfg.plane.max_rows_per_pair = n;
-  }
+  cfg.plane.max_rows_per_pair = args.integer("--max-rows-per-pair", cfg.plane.max_rows_per_pair);
   cfg.deadline_ms = args.number("--deadline-ms", cfg.deadline_ms);
   cfg.lease_ms = args.number("--lease-ms", cfg.lease_ms);
   cfg.duration_s = args.number("--duration", cfg.duration_s);

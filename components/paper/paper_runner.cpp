@@ -315,7 +315,7 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
       const int rows = scenario.collision.plane_rows
                            ? geometry::fillPlaneDamperRows(model, *gdata, *coll, *cdata, dp, scenario.collision.plane,
                                                            damper_A, damper_lb, damper_info.data())
-                           : geometry::fillDamperRows(*cdata, dp, damper_A, damper_lb);
+                           : geometry::fillDamperRows(*cdata, dp, damper_A, damper_lb, damper_info.data());
       rec.collision_rows = rows;
       block.rows = rows;
       block.J.resize(static_cast<size_t>(rows) * static_cast<size_t>(nv));
@@ -327,27 +327,10 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
           block.J[static_cast<size_t>(r * nv + col)] = damper_A(r, w2m[static_cast<size_t>(col)]);
         block.lb[static_cast<size_t>(r)] = damper_lb[r];
       }
-      // Row names (stable across steps, for the time warm start): "body1|body2", and for a plane
-      // row the guest vertex, "body1|body2:<1|2>v<vertex>".
-      auto pairName = [&](int distance_index) {
-        const int k = cdata->distances[static_cast<size_t>(distance_index)].pair;
-        const auto& pair = coll->pairs[static_cast<size_t>(k)];
-        return coll->bodies[static_cast<size_t>(pair.first)].name + "|" +
-               coll->bodies[static_cast<size_t>(pair.second)].name;
-      };
-      if (scenario.collision.plane_rows) {
-        for (int r = 0; r < rows; ++r) {
-          const geometry::PlaneRowInfo& in = damper_info[static_cast<size_t>(r)];
-          block.row_names[static_cast<size_t>(r)] =
-              pairName(in.distance) +
-              (in.guest == 0 ? std::string() : ":" + std::to_string(in.guest) + "v" + std::to_string(in.vertex));
-        }
-      } else {
-        int r = 0;  // names in fillDamperRows' order (as the collision process)
-        for (int i = 0; i < cdata->num_active && r < rows; ++i)
-          if (cdata->distances[static_cast<size_t>(i)].distance <= dp.d_i)
-            block.row_names[static_cast<size_t>(r++)] = pairName(i);
-      }
+      // Row names, stable across steps (the time warm start), as the collision process's.
+      for (int r = 0; r < rows; ++r)
+        geometry::writeDamperRowName(block.row_names[static_cast<size_t>(r)], *coll, *cdata,
+                                     damper_info[static_cast<size_t>(r)]);
       if (slot >= 0) input.slots[static_cast<size_t>(slot)] = &block;
     }
 

@@ -41,6 +41,19 @@ class CliArgs {
     if (used != v->size()) throw std::invalid_argument("bad number for " + name + ": " + *v);
     return d;
   }
+  int integer(const std::string& name, int fallback, const std::string& alias = "") {
+    auto v = value(name, alias);
+    if (!v) return fallback;
+    size_t used = 0;
+    int i = 0;
+    try {
+      i = std::stoi(*v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != v->size()) throw std::invalid_argument("bad integer for " + name + ": " + *v);
+    return i;
+  }
   // Removes --name (or alias) and says whether it was there.
   bool flag(const std::string& name, const std::string& alias = "") {
     for (size_t i = 0; i < args_.size(); ++i) {

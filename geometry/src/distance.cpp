@@ -3,6 +3,7 @@
 #include "hqp/geometry/distance.hpp"
 
 #include <algorithm>
+#include <charconv>
 
 #include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
 #include <fcl/narrowphase/distance.h>
@@ -318,16 +319,32 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
 }
 
 int fillDamperRows(const CollisionData& cdata, const DamperParams& params, Eigen::Ref<Eigen::MatrixXd> A,
-                   Eigen::Ref<Eigen::VectorXd> lb) {
+                   Eigen::Ref<Eigen::VectorXd> lb, PlaneRowInfo* info) {
   int rows = 0;
   for (int k = 0; k < cdata.num_active; ++k) {
     const PairDistance& d = cdata.distances[k];
     if (d.distance > params.d_i) continue;
     A.row(rows) = d.J_d;
     lb[rows] = damperLowerBound(d, params);
+    if (info) info[rows] = PlaneRowInfo{k, 0, -1};
     ++rows;
   }
   return rows;
+}
+
+void writeDamperRowName(std::string& out, const CollisionModel& collision, const CollisionData& cdata,
+                        const PlaneRowInfo& row) {
+  const CollisionPair& pair = collision.pairs[static_cast<size_t>(cdata.distances[static_cast<size_t>(row.distance)].pair)];
+  out.assign(collision.bodies[static_cast<size_t>(pair.first)].name);
+  out += '|';
+  out += collision.bodies[static_cast<size_t>(pair.second)].name;
+  if (row.guest == 0) return;
+  char buf[16];
+  buf[0] = ':';
+  buf[1] = static_cast<char>('0' + row.guest);
+  buf[2] = 'v';
+  const auto end = std::to_chars(buf + 3, buf + sizeof buf, row.vertex);
+  out.append(buf, end.ptr);
 }
 
 }  // namespace hqp::geometry

@@ -6,6 +6,7 @@
 #include <fcl/narrowphase/distance_result.h>
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "hqp/geometry/collision_model.hpp"
@@ -85,10 +86,24 @@ struct DamperParams {
 /// Lower bound of the damper row for one distance: -xi (d - d_s) / (d_i - d_s).
 double damperLowerBound(const PairDistance& distance, const DamperParams& params);
 
+/// What one damper row is (fillDamperRows(), fillPlaneDamperRows()): stable across steps, so
+/// that it can name the row (writeDamperRowName) for the solver's time warm start.
+struct PlaneRowInfo {
+  int distance = -1;  ///< index into cdata.distances (its pair: distances[distance].pair)
+  int guest = 0;      ///< 1 or 2: the row is guest vertex `vertex` of that body; 0: the witness row (J_d)
+  int vertex = -1;
+};
+
 /// Fills rows A (num_active x nv, caller-sized >= rows) and lb with J_d u >= lb for the
-/// active distances with d <= d_i. Returns the number of rows written.
+/// active distances with d <= d_i. Returns the number of rows written. info (optional, A.rows()
+/// entries): what each row is (all witness rows).
 int fillDamperRows(const CollisionData& cdata, const DamperParams& params, Eigen::Ref<Eigen::MatrixXd> A,
-                   Eigen::Ref<Eigen::VectorXd> lb);
+                   Eigen::Ref<Eigen::VectorXd> lb, PlaneRowInfo* info = nullptr);
+
+/// The row's name: "bodyA|bodyB" for a witness row, "bodyA|bodyB:<guest>v<vertex>" for a plane
+/// row. Written into out: no allocation once out has the capacity.
+void writeDamperRowName(std::string& out, const CollisionModel& collision, const CollisionData& cdata,
+                        const PlaneRowInfo& row);
 
 /// Options of fillPlaneDamperRows().
 struct PlaneDamperOptions {
@@ -97,13 +112,6 @@ struct PlaneDamperOptions {
   /// A body's vertices within this (metres) of its supporting plane form its closest feature
   /// (1: vertex, 2: edge, more: face); the body with the larger feature carries the plane.
   double feature_tolerance = 1e-6;
-};
-
-/// One row of fillPlaneDamperRows().
-struct PlaneRowInfo {
-  int distance = -1;  ///< index into cdata.distances (its pair: distances[distance].pair)
-  int guest = 0;      ///< 1 or 2: the row is guest vertex `vertex` of that body; 0: the witness row (J_d)
-  int vertex = -1;
 };
 
 /// Velocity-damper rows that stay valid where the closest features of a pair are not unique.
