@@ -76,30 +76,6 @@ TEST(CycleCost, TalosCycleDoesNotAllocateOnceSized) {
               steps, quantile(assemble_us, 0.5), quantile(assemble_us, 0.99), quantile(solve_us, 0.5),
               quantile(solve_us, 0.99), allocations);
   EXPECT_EQ(allocations, 0);
-
-  // Rows kept from the previous cycle (only what depends on q rewritten) equal rows written in
-  // full, also after the block's row count changed (level resized) and came back.
-  const ExternalBlock four = dampers(c.nv(), 4);
-  for (const ExternalBlock* b : {&four, &block, &block}) {
-    input.slots[0] = b;
-    c.setConfiguration(q);
-    c.assemble(input);
-    const hqp::Problem kept = c.problem();
-    c.invalidateLayout();
-    c.assemble(input);
-    const hqp::Problem& full = c.problem();
-    ASSERT_EQ(kept.levels.size(), full.levels.size());
-    for (size_t k = 0; k < full.levels.size(); ++k) {
-      EXPECT_TRUE(kept.levels[k].A == full.levels[k].A) << "level " << k;
-      EXPECT_TRUE(kept.levels[k].lb == full.levels[k].lb) << "level " << k;
-      EXPECT_TRUE(kept.levels[k].ub == full.levels[k].ub) << "level " << k;
-      EXPECT_EQ(kept.levels[k].row_ids, full.levels[k].row_ids) << "level " << k;
-    }
-    const hqp::Result& r = c.solve();
-    ASSERT_EQ(r.status, hqp::Status::Optimal);
-    hqp::geometry::integrate(c.model(), q, r.u, dt, next);
-    q.swap(next);
-  }
 }
 
 }  // namespace

@@ -120,25 +120,18 @@ const Problem& Controller::assemble(const ExternalInput& input) {
     }
     for (const auto& [level, block] : input.extras)
       if (level == static_cast<int>(k)) rows += block->rows;
-    const bool resized = L.rows() != rows;
-    if (resized) {  // the only allocation of a cycle: a block's row count changed
+    if (L.rows() != rows) {  // the only allocation of a cycle: a block's row count changed
       L.A.resize(rows, n);
       L.lb.resize(rows);
       L.ub.resize(rows);
       L.row_ids.resize(static_cast<size_t>(rows));
     }
     int offset = 0;
-    for (Segment& s : segments_[k]) {
+    for (const Segment& s : segments_[k]) {
       if (s.task != nullptr) {
         const int m = s.task->rows();
-        // Rows written by this task at this place last cycle, untouched since (a resize or a
-        // shifted offset means another segment wrote them, or nothing did).
-        const bool kept = !resized && s.last_offset == offset;
-        const TaskContext tctx{ctx.model, ctx.data, ctx.q, kept};
-        s.task->compute(tctx, L.A.middleRows(offset, m), L.lb.segment(offset, m), L.ub.segment(offset, m));
-        if (!kept)
-          for (int r = 0; r < m; ++r) L.row_ids[static_cast<size_t>(offset + r)] = s.ids[static_cast<size_t>(r)];
-        s.last_offset = offset;
+        s.task->compute(ctx, L.A.middleRows(offset, m), L.lb.segment(offset, m), L.ub.segment(offset, m));
+        for (int r = 0; r < m; ++r) L.row_ids[static_cast<size_t>(offset + r)] = s.ids[static_cast<size_t>(r)];
         offset += m;
       } else if (const ExternalBlock* b = input.slots[static_cast<size_t>(s.slot)]) {
         copyBlock(*b, L, offset);
@@ -152,11 +145,6 @@ const Problem& Controller::assemble(const ExternalInput& input) {
     }
   }
   return problem_;
-}
-
-void Controller::invalidateLayout() {
-  for (auto& level : segments_)
-    for (Segment& s : level) s.last_offset = -1;
 }
 
 void Controller::copyBlock(const ExternalBlock& b, Level& L, int offset) {

@@ -17,15 +17,7 @@ JointLimitTask::JointLimitTask(const TaskConfig& config, const geometry::Model& 
 void JointLimitTask::compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::VectorXd> lb,
                              Eigen::Ref<Eigen::VectorXd> ub) {
   geometry::jointLimitBounds(ctx.model, ctx.q, params_, bounds_);
-  if (!ctx.rows_kept) {
-    geometry::fillDenseBounds(bounds_, A, lb, ub);
-    return;
-  }
-  // Same rows as last time: A is the constant selection, only the bounds move with q.
-  for (size_t r = 0; r < bounds_.size(); ++r) {
-    lb[static_cast<Eigen::Index>(r)] = bounds_[r].lb;
-    ub[static_cast<Eigen::Index>(r)] = bounds_[r].ub;
-  }
+  geometry::fillDenseBounds(bounds_, A, lb, ub);
 }
 
 }  // namespace hqp::controller

@@ -24,11 +24,11 @@ void PostureTask::captureInitial(const TaskContext& ctx) {
 
 void PostureTask::compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::VectorXd> lb,
                           Eigen::Ref<Eigen::VectorXd> ub) {
+  A.setZero();
   const double w = config_.weight;
-  if (!ctx.rows_kept) A.setZero();  // else: A is the constant selection written last time
   for (int r = 0; r < rows(); ++r) {
     const JointRef& j = joints_[static_cast<size_t>(r)];
-    if (!ctx.rows_kept) A(r, j.idx_v) = w;
+    A(r, j.idx_v) = w;
     error_[r] = ctx.q[j.idx_q] - reference_[j.idx_q];
     lb[r] = ub[r] = -w * config_.gain * error_[r];
   }

@@ -7,9 +7,8 @@ VelocityTask::VelocityTask(const TaskConfig& config, std::vector<int> columns, s
   error_.resize(rows());
 }
 
-void VelocityTask::compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::VectorXd> lb,
+void VelocityTask::compute(const TaskContext&, Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::VectorXd> lb,
                            Eigen::Ref<Eigen::VectorXd> ub) {
-  if (ctx.rows_kept) return;  // rows constant: written once per layout
   A.setZero();
   for (int r = 0; r < rows(); ++r) A(r, columns_[static_cast<size_t>(r)]) = config_.weight;
   lb.setZero();

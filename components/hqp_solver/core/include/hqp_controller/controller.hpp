@@ -76,11 +76,7 @@ class Controller {
   // Kinematics at the current configuration, targets "initial" captured at the first call,
   // every built-in task's rows, and the given external blocks (columns mapped to the model
   // order). Level buffers are resized only when a level's row count changes.
-  // A built-in task whose rows sit where they sat at the previous call (same level size and
-  // offset) gets TaskContext::rows_kept and rewrites only what depends on q.
   const Problem& assemble(const ExternalInput& input);
-  // Makes the next assemble() rewrite every row in full (as the first one does).
-  void invalidateLayout();
   const Problem& problem() const { return problem_; }
   const Result& solve();
   const Result& result() const { return *result_; }
@@ -103,7 +99,6 @@ class Controller {
     Task* task = nullptr;  // built-in
     int slot = -1;         // external
     std::vector<std::int64_t> ids;  // built-in row ids
-    int last_offset = -1;           // row offset of the previous assemble (-1: none)
   };
   void copyBlock(const ExternalBlock& b, Level& level, int offset);
 

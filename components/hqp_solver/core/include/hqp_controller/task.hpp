@@ -29,10 +29,6 @@ struct TaskContext {
   const geometry::Model& model;
   const geometry::Data& data;  // forwardKinematics and centerOfMassJacobian done at q
   const Eigen::VectorXd& q;
-  // True when the task's rows are the very rows it wrote at the previous compute() (same level
-  // size, same offset, nothing else wrote them): a task whose non-zero pattern and values of A do
-  // not depend on q (posture, velocity, joint limits) then only refreshes what changes.
-  bool rows_kept = false;
 };
 
 class Task {
@@ -47,8 +43,7 @@ class Task {
   virtual std::string rowLabel(int i) const = 0;
   // Takes the current value as target where the config says "initial" (first cycle only).
   virtual void captureInitial(const TaskContext&) {}
-  // Writes the rows (A has rows() rows and nv columns). Must not allocate. With ctx.rows_kept,
-  // A, lb and ub hold what this task wrote last time.
+  // Writes the rows (A has rows() rows and nv columns). Must not allocate.
   virtual void compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::VectorXd> lb,
                        Eigen::Ref<Eigen::VectorXd> ub) = 0;
   // Task error e of the last compute() (size rows() for equality tasks, empty otherwise).
