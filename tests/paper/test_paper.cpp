@@ -202,8 +202,8 @@ TEST_F(PaperScenario, WarmStartedAndColdSolvesGiveTheSameTrajectory) {
               "q_cold| %.3e up to the first differing step, %.3e in all, max task error difference %.3e; "
               "iterations per step: warm %.2f, cold %.2f\n",
               worst_dw, worst_du, worst_q_before, worst_q, worst_task, warm_it / n, cold_it / n);
-  // Measured (4000 steps): slacks equal to 1e-8; u differs on 2 steps; q equal to 1e-9 before
-  // them; task errors within 2.1e-4 (m, rad) over the whole run.
+  // Measured (4000 steps): slacks equal to 7e-9; u differs on 2 steps; q equal to 2e-14 before
+  // the first; task errors within 2.1e-4 (m, rad) over the whole run.
   EXPECT_LT(worst_dw, 1e-6);
   EXPECT_LE(count_du, static_cast<int>(warm_->steps.size()) / 500);
   EXPECT_LT(worst_q_before, 1e-6);
