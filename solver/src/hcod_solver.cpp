@@ -33,10 +33,27 @@ void detectScaledIdentity(detail::Workspace& ws, int k, const Level& L) {
   ws.identity_coef[k] = c;
 }
 
+/// What validate() checks, less the finiteness of the entries of A, which
+/// prepareRows() sees in the row norms it computes anyway (one pass over A
+/// instead of two). False sends the problem to validate() for the message.
+bool shapesAndBoundsValid(const Problem& p) {
+  if (p.n < 1 || p.levels.empty()) return false;
+  for (const Level& L : p.levels) {
+    const Eigen::Index m = L.A.rows();
+    if ((m > 0 && L.A.cols() != p.n) || L.lb.size() != m || L.ub.size() != m) return false;
+    if (!L.row_ids.empty() && static_cast<Eigen::Index>(L.row_ids.size()) != m) return false;
+    if (m > 0 && !((L.lb.array() <= L.ub.array()) && (L.lb.array() < kInf) && (L.ub.array() > -kInf)).all())
+      return false;
+  }
+  return true;
+}
+
 /// Copies bounds, recognises simple-bound rows (one non-zero) and row norms.
-/// Returns true when every row is an equality.
-bool prepareRows(detail::Workspace& ws, const Problem& p) {
+/// Returns true when every row is an equality; all_finite is false when a
+/// row norm is not finite (an entry is NaN or infinite, or the norm overflows).
+bool prepareRows(detail::Workspace& ws, const Problem& p, bool& all_finite) {
   bool equality_only = true;
+  all_finite = true;
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
     for (int i = 0; i < L.rows(); ++i) {
@@ -58,10 +75,11 @@ bool prepareRows(detail::Workspace& ws, const Problem& p) {
       detail::RowInfo& r = ws.rows[ws.level_offset[k] + i];
       const auto a = ws.A.row(ws.level_offset[k] + i);
       const double norm2 = a.squaredNorm();
+      all_finite = all_finite && std::isfinite(norm2);
       if ((a.array() != 0.0).count() == 1) {
-        Eigen::Index j = 0;
-        a.cwiseAbs().maxCoeff(&j);
-        r.bound_var = static_cast<int>(j);
+        int j = 0;
+        while (a[j] == 0.0) ++j;
+        r.bound_var = j;
         r.bound_coef = a[j];
       }
       r.norm = std::sqrt(norm2);
@@ -112,19 +130,24 @@ const Result& HcodSolver::solve(const Problem& problem) {
   const auto t_start = Clock::now();
   Result& res = ws_->result;
   res.message.clear();
-  if (auto error = validate(problem)) {
+  auto refuse = [&](const ValidationError& error) -> const Result& {
     res.status = Status::InvalidInput;
-    res.message = error->message;
+    res.message = error.message;
     res.iterations = 0;
     res.timings = {};
     reset();
     return res;
-  }
+  };
+  if (!shapesAndBoundsValid(problem))
+    if (auto error = validate(problem)) return refuse(*error);
   ws_->resize(problem);
   ws_->problem = &problem;
   ws_->t_decomposition = 0;
   ws_->t_warm = 0;
-  const bool equality_only = prepareRows(*ws_, problem);
+  bool all_finite = true;
+  const bool equality_only = prepareRows(*ws_, problem, all_finite);
+  if (!all_finite)
+    if (auto error = validate(problem)) return refuse(*error);
 
   Status status;
   if (equality_only && options_.damping == 0.0) {

@@ -95,7 +95,13 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
       auto essential = v.segment(r + 1, len - 1);
       D.row(i).segment(r, len).makeHouseholder(essential, tau, beta);
       ws.htau[r] = tau;
-      if (i + 1 < m) D.block(i + 1, r, m - i - 1, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+      // The later rows, each a contiguous row: x <- x (I - tau v v^T).
+      for (int j = i + 1; j < m; ++j) {
+        auto x = D.row(j).segment(r, len);
+        const double s = tau * (x[0] + x.tail(len - 1).dot(essential.transpose()));
+        x[0] -= s;
+        x.tail(len - 1).noalias() -= s * essential.transpose();
+      }
       B.L.row(r).head(r) = D.row(i).head(r);
       B.L(r, r) = beta;
       ws.lrow_of[r] = i;
@@ -112,6 +118,7 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
     auto V = ws.hV.topLeftCorner(nf, r);
     auto T = ws.hT.topLeftCorner(r, r);
     blockReflectorFactor(V, ws.htau.data(), r, T);
+    ws.y_permutation = false;
     applyBlockReflectorOnTheRight(ws.Y.middleCols(B.c0, nf), V, T, ws.hXV.topLeftCorner(ws.n, r));
   }
   if (drop_dependent && !ws.nrows.empty()) {
@@ -134,6 +141,34 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
   foldDependentRows(ws, B, m);
 }
 
+/// While Y is a permutation, a block of simple bounds on distinct variables
+/// not fixed by earlier blocks is decomposed by moving each variable's column
+/// to the block: the row's coordinates are coef * e_p, so L = diag(coef),
+/// W = I, and Y stays a permutation. Returns false (nothing changed) otherwise.
+bool buildBoundBlockBySwaps(Workspace& ws, Block& B, int c0) {
+  const int m = B.m();
+  if (!ws.y_permutation || m > ws.n - c0) return false;
+  for (int i = 0; i < m; ++i) {
+    const RowInfo& r = ws.rows[B.rows[i]];
+    if (r.bound_var < 0 || ws.col_of_var[r.bound_var] < c0) return false;
+    ws.seen[r.bound_var] = 0;
+  }
+  for (int i = 0; i < m; ++i) {
+    char& s = ws.seen[ws.rows[B.rows[i]].bound_var];
+    if (s) return false;  // two bounds on one variable: one is dependent
+    s = 1;
+  }
+  for (int i = 0; i < m; ++i) {
+    const RowInfo& r = ws.rows[B.rows[i]];
+    ws.swapBasisColumns(ws.col_of_var[r.bound_var], c0 + i);
+    B.L.row(i).head(i).setZero();
+    B.L(i, i) = r.bound_coef;
+  }
+  B.r = m;
+  B.W.topLeftCorner(m, m).setIdentity();
+  return true;
+}
+
 }  // namespace
 
 void buildBlock(Workspace& ws, int b, int c0, double threshold, bool drop_dependent) {
@@ -149,9 +184,10 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold, bool drop_depend
   const int m = B.m();
   const int nf = ws.n - c0;
   if (m == 0) return;
+  if (buildBoundBlockBySwaps(ws, B, c0)) return;
   // Rows that are a whole slice of one level's dense rows: one matrix product.
   const RowInfo& first = ws.rows[B.rows[0]];
-  bool slice = first.bound_var < 0;
+  bool slice = first.bound_var < 0 && !ws.y_permutation;
   for (int i = 1; slice && i < m; ++i)
     slice = B.rows[i] == B.rows[0] + i && ws.rows[B.rows[i]].level == first.level && ws.rows[B.rows[i]].bound_var < 0;
   if (slice && m > 1)
@@ -176,13 +212,22 @@ bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank)
   W.row(m).setZero();
   W.col(m).setZero();
   if (independent) {
-    const int len = nf - r;
-    double tau = 0, beta = 0;
-    auto essential = ws.hh_essential.head(len - 1);
-    x.segment(r, len).makeHouseholder(essential, tau, beta);
-    ws.Y.middleCols(B.c0 + r, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
-    B.L.row(r).head(r) = x.head(r);
-    B.L(r, r) = beta;
+    const int bound_var = ws.rows[g].bound_var;
+    if (ws.y_permutation && bound_var >= 0) {
+      // x = coef e_p with p >= r: a column swap brings it to e_r (Y stays a permutation).
+      ws.swapBasisColumns(ws.col_of_var[bound_var], B.c0 + r);
+      B.L.row(r).head(r).setZero();
+      B.L(r, r) = ws.rows[g].bound_coef;
+    } else {
+      const int len = nf - r;
+      double tau = 0, beta = 0;
+      auto essential = ws.hh_essential.head(len - 1);
+      x.segment(r, len).makeHouseholder(essential, tau, beta);
+      ws.y_permutation = false;
+      ws.Y.middleCols(B.c0 + r, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+      B.L.row(r).head(r) = x.head(r);
+      B.L(r, r) = beta;
+    }
     // The new L row takes W column r; the N columns shift right by one.
     for (int j = m - 1; j >= r; --j) W.col(j + 1) = W.col(j);
     W.col(r).setZero();
@@ -219,6 +264,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
   const int cz = c_own + ro;  // first free column
   const int nz = n - cz;
   const int off = c_own - P.c0;  // position of own's first column in x
+  ws.y_permutation = false;  // reflections and rotations of Y's columns below
   // (a) the part beyond own is gathered into column cz (own rows are zero there).
   if (nz > 1) {
     double tau = 0, beta = 0;
@@ -329,6 +375,7 @@ bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
     const double c = a / rho, s = e / rho;
     rotate(B.L.col(p).segment(p, nl - p), B.L.col(p + 1).segment(p, nl - p), c, s);
     B.L(p, p + 1) = 0.0;  // exactly
+    ws.y_permutation = false;
     rotate(ws.Y.col(B.c0 + p), ws.Y.col(B.c0 + p + 1), c, s);
   }
   B.r = nl;
@@ -425,6 +472,7 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
       const double rho = e == 0.0 ? 1.0 : planeNorm(a, e);
       const double c = e == 0.0 ? 1.0 : a / rho, s = e == 0.0 ? 0.0 : e / rho;
       rotate(B.L.col(j).segment(j, r - j), xl.segment(j, r - j), c, s);
+      ws.y_permutation = false;
       // Physical columns: f + j holds f, f + j + 1 holds the block's column j.
       double* yfree = ws.Y.col(f + j).data();
       double* ycol = ws.Y.col(f + j + 1).data();

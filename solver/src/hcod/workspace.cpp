@@ -32,6 +32,8 @@ bool Workspace::resize(const Problem& p) {
   for (auto& t : identity_target) t.resize(n);
   seen.resize(n);
   Y.resize(n, n);
+  var_of_col.resize(n);
+  col_of_var.resize(n);
   blocks.assign(2 * L + 1, Block{});
   for (int b = 0; b < 2 * L + 1; ++b) {
     // Own blocks hold at most their level's rows; pre blocks hold rows of
@@ -121,7 +123,30 @@ void Workspace::rowCoordinates(int gi, int c0, RowRef out) const {
     out = r.bound_coef * Y.row(r.bound_var).tail(nf);
     return;
   }
+  if (y_permutation) {
+    for (int c = 0; c < nf; ++c) out[c] = A(gi, var_of_col[c0 + c]);
+    return;
+  }
   out.noalias() = A.row(gi) * Y.rightCols(nf);
+}
+
+void Workspace::resetBasis() {
+  Y.setIdentity();
+  for (int j = 0; j < n; ++j) var_of_col[j] = col_of_var[j] = j;
+  y_permutation = true;
+}
+
+void Workspace::swapBasisColumns(int c1, int c2) {
+  if (c1 == c2) return;
+  const int v1 = var_of_col[c1], v2 = var_of_col[c2];
+  Y(v1, c1) = 0.0;
+  Y(v2, c2) = 0.0;
+  Y(v1, c2) = 1.0;
+  Y(v2, c1) = 1.0;
+  var_of_col[c1] = v2;
+  var_of_col[c2] = v1;
+  col_of_var[v1] = c2;
+  col_of_var[v2] = c1;
 }
 
 }  // namespace hqp::detail

@@ -83,13 +83,23 @@ class Workspace {
 
   // --- decomposition ---
   Eigen::MatrixXd Y;
+  /// Y is a permutation matrix (the search starts from Y = I): Y(var_of_col[c], c) = 1.
+  /// While it holds, simple-bound rows are decomposed by column swaps (exact,
+  /// O(n)) and a row's coordinates are a gather; the first reflection or
+  /// rotation applied to Y ends it.
+  bool y_permutation = false;
+  std::vector<int> var_of_col, col_of_var;
+  void resetBasis();  ///< Y = I
+  void swapBasisColumns(int c1, int c2);  ///< while y_permutation
   std::vector<Block> blocks;  ///< 2 * levels + 1
   int num_blocks_used = 0;    ///< blocks 0..num_blocks_used-1 are decomposed
 
   // --- iterates and scratch ---
   Eigen::VectorXd u, ustar, d, g, yseg, scratch_n, hh_essential, hh_work;
   Eigen::VectorXd res, sres, lam_rows;
-  Eigen::MatrixXd D;  ///< coordinates of a block's rows while it is built
+  /// Coordinates of a block's rows while it is built; row-major: the
+  /// reduction works row by row (eq. 19).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> D;
   Eigen::MatrixXd damp;  ///< r x r buffer for the damped solve
   Eigen::MatrixXd hV, hT, hXV, hX;  ///< reflections of a block being factorised (compact WY)
   Eigen::VectorXd htau;
