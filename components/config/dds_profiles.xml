@@ -25,12 +25,17 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- Default: one host, shared memory between local peers, UDP on 127.0.0.1 as the fallback. -->
+    <!-- Default: one host, one transport for every sample: UDP on 127.0.0.1.
+         Not SHM + UDP: Fast DDS 2.9.1 keeps both kinds of locators that a local peer announces
+         and sends every sample over both (perf: SharedMemTransport::send and sendto per write;
+         1 kHz of states gave 1000 UDP datagrams/s next to the SHM copies), so every reader was
+         woken twice per sample and the 48 KB collision blocks were copied twice. UDP alone was
+         the faster of the two single transports for the graph (docs/deployment.md, "Latency
+         benchmark"); hqp_shm_only remains for a host without sockets. -->
     <participant profile_name="hqp_local" is_default_profile="true">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>hqp_shm</transport_id>
           <transport_id>hqp_udp_loopback</transport_id>
         </userTransports>
         <builtin>

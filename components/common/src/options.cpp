@@ -92,8 +92,8 @@ const char* dds_flags_help() {
          "  --dds-profiles FILE  Fast DDS XML profile file       (HQP_DDS_PROFILES_FILE,\n"
          "                       default components/config/dds_profiles.xml)\n"
          "  --dds-profile NAME   participant profile in FILE     (HQP_DDS_PROFILE, default\n"
-         "                       hqp_local: SHM + UDP on 127.0.0.1; hqp_udp_loopback: UDP only,\n"
-         "                       visible to tshark; hqp_shm_only)\n";
+         "                       hqp_local: UDP on 127.0.0.1 (one transport per sample);\n"
+         "                       hqp_udp_loopback: the same, named for tshark; hqp_shm_only)\n";
 }
 
 }  // namespace hqp::dds
