@@ -6,9 +6,9 @@
 #
 # usage: launch_scripts/bench_loop.sh [--duration S] [--domain N] [--profile P] [--run-dir DIR]
 #                                     [--rt] [--mlockall]
-#   --profile P   hqp_local (default: SHM + UDP 127.0.0.1), hqp_udp_loopback or hqp_shm_only
+#   --profile P   hqp_local (default: UDP on 127.0.0.1), hqp_udp_loopback or hqp_shm_only
 #   --rt          real-time scheduling: every process gets --rt-priority (SCHED_FIFO): robot_state
-#                 80, hqp-loop-bench 75, hqp_solver 70, collision 60 (HQP_RT_PRIORITIES="RS BENCH
+#                 80, hqp_solver 70, hqp-loop-bench 65 (below the solver it measures), collision 60 (HQP_RT_PRIORITIES="RS BENCH
 #                 SOLVER COLLISION" to change them, 0: that process not real-time); each process logs whether it was set, and this
 #                 script prints each process's policy (a refusal is a warning, the run goes on)
 #   --mlockall    with --rt: every process also locks its memory (mlockall)
@@ -45,7 +45,7 @@ echo "bench_loop: load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 # Real-time options per process (empty without --rt).
 rt_rs=() rt_bench=() rt_solver=() rt_coll=()
 if [ "$rt" = 1 ]; then
-  read -r p_rs p_bench p_solver p_coll <<<"${HQP_RT_PRIORITIES:-80 75 70 60}"
+  read -r p_rs p_bench p_solver p_coll <<<"${HQP_RT_PRIORITIES:-80 65 70 60}"
   extra=()
   [ "$mlock" = 1 ] && extra=(--mlockall)
   rt_flags() { if [ "$1" -gt 0 ]; then echo "--rt-priority $1 ${extra[*]}"; fi; }   # 0: not real-time
