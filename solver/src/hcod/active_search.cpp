@@ -262,20 +262,13 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
     if (r.block >= 0 || r.equality) continue;
     const double ad = ws_.rowDot(g, ws_.d);
     if (std::abs(ad) <= 1e-12 * r.norm * dn) continue;
-    const double au = ws_.rowDot(g, ws_.u);
-    double t;
-    signed char s;
-    if (ad > 0) {
-      if (r.ub == kInf) continue;
-      t = (r.ub - au) / ad;
-      s = 1;
-    } else {
-      if (r.lb == -kInf) continue;
-      t = (r.lb - au) / ad;
-      s = -1;
-    }
-    t = std::max(t, 0.0);
+    // Moving towards an infinite side (a one-sided row leaving its bound): no
+    // product with u needed.
+    const double bound = ad > 0 ? r.ub : r.lb;
+    if (std::abs(bound) == kInf) continue;
+    const double t = std::max((bound - ws_.rowDot(g, ws_.u)) / ad, 0.0);
     if (t >= 1.0) continue;
+    const signed char s = ad > 0 ? 1 : -1;
     constexpr double tie = 1e-14;
     const bool better = blocking < 0 || t < best - tie || (bland_ ? (t <= best + tie && g < blocking) : t < best);
     if (better) {
