@@ -54,10 +54,10 @@ Status ActiveSearch::run() {
   const int first = use_memory_ ? replayRemembered() : 0;
   if (first == stages) return Status::Optimal;
   for (int k = first; k < ws_.levels; ++k) {
-    const Status s = solveLevel(k);
+    const Status s = solveLevel(k, continue_replayed_ && k == first);
     if (s != Status::Optimal) return s;
   }
-  if (has_inequalities_) return solveLevel(ws_.levels);
+  if (has_inequalities_) return solveLevel(ws_.levels, continue_replayed_ && first == ws_.levels);
   return Status::Optimal;
 }
 
@@ -137,7 +137,7 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
   return accepted;
 }
 
-Status ActiveSearch::solveLevel(int k) {
+Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
   current_level_ = k;
   const bool final_stage = (k == ws_.levels);
   const int pre = preBlock(k);
@@ -145,7 +145,11 @@ Status ActiveSearch::solveLevel(int k) {
   const int last = final_stage ? pre : own;
   const int kmax = final_stage ? ws_.levels - 1 : k;
 
-  if (!opt_.level_warm_start && k > 0) {
+  if (continue_replayed) {
+    // The replay left this stage's remembered active set decomposed and its
+    // point feasible; only a multiplier sign failed: the search goes on from
+    // there (the first iteration releases that row).
+  } else if (!opt_.level_warm_start && k > 0) {
     // "From scratch": forget the rows that earlier stages activated in higher
     // levels; this stage finds its own active set again.
     for (int kk = 0; kk < k; ++kk) {
@@ -156,14 +160,15 @@ Status ActiveSearch::solveLevel(int k) {
     rebuildBlocks(ws_, 0, 2 * k - 1, opt_.rank_threshold);
     ws_.t_decomposition += usSince(t0);
   }
-  if (!final_stage) initialOwnRows(k);
-
-  // With a time warm start the guessed hard rows are placed first, so that
-  // the own block is factorised once.
-  if (!(use_memory_ && !ws_.memory[pre].empty() && tryHardGuess(k, pre, last))) {
-    const auto t0 = Clock::now();
-    rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
-    ws_.t_decomposition += usSince(t0);
+  if (!continue_replayed) {
+    if (!final_stage) initialOwnRows(k);
+    // With a time warm start the guessed hard rows are placed first, so that
+    // the own block is factorised once.
+    if (!(use_memory_ && !ws_.memory[pre].empty() && tryHardGuess(k, pre, last))) {
+      const auto t0 = Clock::now();
+      rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
+      ws_.t_decomposition += usSince(t0);
+    }
   }
 
   const double dir_eps = 1e-13;

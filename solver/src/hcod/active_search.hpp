@@ -22,12 +22,16 @@ class ActiveSearch {
   void levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda);
 
  private:
-  Status solveLevel(int k);  ///< k == levels: the minimum-norm stage
+  /// k == levels: the minimum-norm stage. With continue_replayed, the stage's
+  /// blocks and point are those left by the replay (see replayRemembered).
+  Status solveLevel(int k, bool continue_replayed = false);
   /// Decomposes the remembered active set of every stage and certifies its
   /// solution (active_set_replay.cpp). Returns the first stage the search
   /// must still solve: all stages when the remembered set is optimal;
   /// otherwise the blocks from that stage on are left empty and ws.u is the
-  /// optimum of the stages before it.
+  /// optimum of the stages before it — or, with continue_replayed_ set, that
+  /// stage's blocks are kept and ws.u is their point, feasible, where its
+  /// search goes on.
   int replayRemembered();
   /// Appends the remembered rows of block b (levels <= max_level) that still
   /// exist and are not active yet; stops and returns false when the block's
@@ -65,6 +69,7 @@ class ActiveSearch {
   bool use_memory_;
   int max_iterations_;
   bool bland_ = false;
+  bool continue_replayed_ = false;
   int current_level_ = 0;
   bool has_inequalities_ = false;
 };

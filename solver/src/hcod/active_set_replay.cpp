@@ -111,6 +111,22 @@ int ActiveSearch::replayRemembered() {
     ws_.t_warm += usSince(t1);
     return stages;
   }
+  // Stage k's multipliers failed, stages before it passed: when its point
+  // u_k keeps every row outside the own blocks of levels <= k (the search's
+  // invariant: hard rows exact, inactive rows feasible), u_k is where the
+  // primal search of stage k would stand with this active set, and it goes
+  // on from there with the blocks as they are; the later stages start afresh.
+  if (certified < stages) {
+    const int k = certified;
+    const int levels_checked = k == p ? p : k + 1;
+    if (firstInfeasibleLevel(levels_checked) == levels_checked) {
+      clearBlocksFrom(k == p ? preBlock(p) + 1 : ownBlock(k) + 1);
+      for (int kk = k; kk < p; ++kk) ws_.level_lambda_valid[kk] = 0;
+      continue_replayed_ = true;
+      ws_.t_warm += usSince(t1);
+      return k;
+    }
+  }
   // Otherwise the longest prefix of certified stages whose point u_k keeps the
   // rows of levels <= k is kept: u_k is then optimal for levels 0..k at once,
   // a valid start for the search of stage k + 1. (A level's point is not
