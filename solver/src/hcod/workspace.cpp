@@ -74,13 +74,23 @@ bool Workspace::resize(const Problem& p) {
   // Row ids carry the remembered rows across a change of row counts.
   for (auto& m : memory) m.reserve(std::max(n, max_level_rows) + 1);
 
-  eq_M.resize(std::max(total, 1), n);
-  eq_b.resize(std::max(total, 1));
-  eq_V.resize(n, n);
+  // Packets cover any segment [c0, n) of a column buffer, and any range of rows
+  // [a, total) of eq_M, without reading past the buffers.
+  eq_ld = (n + 2 * kEqLanes - 2) / kEqLanes * kEqLanes;  // >= n + kEqLanes - 1
+  eq_ldr = (total + 2 * kEqLanes - 2) / kEqLanes * kEqLanes;
+  eq_M.setZero(eq_ldr, n);
+  eq_V.setZero(eq_ld, n);
   eq_tau.resize(n);
-  eq_T.resize(n, n);
-  eq_W1.resize(std::max(total, 1), n);
-  eq_y.resize(n);
+  eq_T.setZero(static_cast<Eigen::Index>(n) * eq_ld);
+  eq_d.setZero(eq_ld);
+  eq_w.setZero(eq_ld);
+  eq_XV.setZero(static_cast<Eigen::Index>(std::max(n, 1)) * 2 * kEqLanes);
+  eq_S.setZero(std::max(total, 1), eq_ld);
+  eq_b.setZero(std::max(total, 1) + kEqLanes);
+  eq_f.setZero(std::max(total, 1));
+  eq_F.setZero(std::max(total, 1), n);
+  eq_ftau.setZero(n);
+  eq_y.setZero(eq_ld);
   eq_lrow.assign(std::max(total, 1), 0);
   level_lambda_valid.assign(L, 0);
   scratch_values.reserve(total + 1);

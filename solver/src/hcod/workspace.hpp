@@ -24,6 +24,9 @@
 
 namespace hqp::detail {
 
+/// Packet width (doubles) of the equality fast path's kernels; its buffers are padded to it.
+inline constexpr int kEqLanes = 8;
+
 /// A row of a column-major matrix (inner stride = number of rows).
 using RowRef = Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>>;
 
@@ -102,14 +105,28 @@ class Workspace {
   std::vector<double> scratch_values;
 
   // --- equality-only fast path (equality_fast_path.cpp) ---
-  /// Stacked rows, reduced in place (total x n); row-major: every operation is on rows.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> eq_M;
-  Eigen::VectorXd eq_b;   ///< stacked targets, rotated with the rows
-  Eigen::MatrixXd eq_V;   ///< Householder vectors, one per coordinate (n x n)
+  /// Stacked rows, reduced in place, column-major (eq_ldr x n): the products
+  /// with the rows of the levels below run on packets of 8 rows. eq_ldr >=
+  /// total + 7; the rows beyond total are kept zero.
+  int eq_ldr = 0;
+  Eigen::MatrixXd eq_M;
+  /// Stride of the column buffers (V, T rows, y): >= n + 7, so that a segment
+  /// [c0, n) is covered by whole 8-double packets; the padding is kept zero.
+  int eq_ld = 0;
+  Eigen::MatrixXd eq_V;   ///< Householder vectors, one per coordinate (eq_ld x n, rows >= n zero)
   Eigen::VectorXd eq_tau;
-  Eigen::MatrixXd eq_T, eq_W1;  ///< compact-WY scratch
-  Eigen::VectorXd eq_y;
-  std::vector<int> eq_lrow;  ///< per level, the rows holding L (level offset + p)
+  Eigen::VectorXd eq_T;   ///< compact-WY T of the current level, by rows (n rows of stride eq_ld)
+  Eigen::VectorXd eq_d, eq_w;  ///< scratch of the WY products (eq_ld)
+  Eigen::VectorXd eq_XV;  ///< scratch: X V and (X V) T of one packet of rows (n packets)
+  /// Per level, its rows in W order (L rows, then N rows; row o + q of the level's
+  /// range): the coordinates on the level's own columns, folded (row-major, total x eq_ld).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> eq_S;
+  Eigen::VectorXd eq_b;   ///< stacked targets, then each level's e_k - M_k y_{<k} (total + 8)
+  Eigen::VectorXd eq_f;   ///< per level, f = V^T (e_k - M_k y_{<k}) in W order, folded
+  Eigen::MatrixXd eq_F;   ///< per level, column c0 + p: the N-row part of the fold reflection p
+  Eigen::VectorXd eq_ftau;
+  Eigen::VectorXd eq_y;   ///< y, then u (eq_ld, zero beyond the rank)
+  std::vector<int> eq_lrow;  ///< per level, its rows in W order: L rows (offset + p), then N rows
   int eq_rank = 0;
 
   // --- time warm start memory: pre and own rows of every level, final pre ---
