@@ -59,6 +59,28 @@ inline void dotAll(const double* x, const double* V, int ldv, int np, int r, dou
   }
 }
 
+/// x -= sum_q w[q] V_q for C columns of V, over np packets: x is read and written once.
+template <int C>
+inline void subtractColumns(double* x, const double* V, int ldv, int np, const double* w) {
+  for (int p = 0; p < np; ++p) {
+    Packet xp = ConstPacketMap(x + kLanes * p);
+    for (int q = 0; q < C; ++q) xp -= w[q] * ConstPacketMap(V + q * ldv + kLanes * p);
+    PacketMap(x + kLanes * p) = xp;
+  }
+}
+
+/// x -= V[:, 0:r) w, four columns per pass over x.
+inline void subtractAll(double* x, const double* V, int ldv, int np, int r, const double* w) {
+  int q = 0;
+  for (; q + 4 <= r; q += 4) subtractColumns<4>(x, V + q * ldv, ldv, np, w + q);
+  switch (r - q) {
+    case 3: subtractColumns<3>(x, V + q * ldv, ldv, np, w + q); break;
+    case 2: subtractColumns<2>(x, V + q * ldv, ldv, np, w + q); break;
+    case 1: subtractColumns<1>(x, V + q * ldv, ldv, np, w + q); break;
+    default: break;
+  }
+}
+
 // --- packets of 8 rows of the column-major stacked rows (column stride ldx) ---
 
 /// XV_q = sum_{c in [c_first, len)} X[:, c] V[c, q] for C columns of V.
@@ -87,11 +109,11 @@ inline void rowsMinusWVt(double* X, int ldx, const double* V, int ldv, int c_fir
 }
 
 /// The reflections of one level in compact WY form, H_0 H_1 ... H_{r-1} = I - V T V^T
-/// (LAPACK larft, forward), V unit lower trapezoidal. T is stored by rows (upper
-/// triangular, zero below the diagonal).
+/// (LAPACK larft, forward), V unit lower trapezoidal. T is upper triangular, by
+/// columns, zero below the diagonal (T v is a sum of packet columns).
 struct LevelReflector {
   const double* V;  ///< V(0, 0): the level's first column at its first free row (stride ld)
-  const double* T;  ///< T(0, 0), row stride ld
+  const double* T;  ///< T(0, 0), column stride ld
   int ld;
   int nf;           ///< free columns of the level (rows of V)
 };
@@ -117,8 +139,9 @@ inline void applyToRowPacket(const LevelReflector& H, int r, double* X, int ldx,
   }
   // W_j = sum_{q <= j} XV_q T(q, j)
   for (int j = 0; j < r; ++j) {
-    Packet s = H.T[j] * ConstPacketMap(XV);
-    for (int q = 1; q <= j; ++q) s += H.T[static_cast<std::ptrdiff_t>(q) * H.ld + j] * ConstPacketMap(XV + kLanes * q);
+    const double* Tj = H.T + static_cast<std::ptrdiff_t>(j) * H.ld;
+    Packet s = Tj[0] * ConstPacketMap(XV);
+    for (int q = 1; q <= j; ++q) s += Tj[q] * ConstPacketMap(XV + kLanes * q);
     PacketMap(W + kLanes * j) = s;
   }
   for (int j0 = 0; j0 < r; j0 += kChunk) {
@@ -138,21 +161,59 @@ inline void applyToRowPacket(const LevelReflector& H, int r, double* X, int ldx,
 }
 
 /// Rows [0, count) of X (column stride ldx) <- X (I - tau v v^T), v supported on
-/// [c_first, len). The lanes past count in the last packet are read and written
-/// back unchanged (their update is masked to zero).
-inline void reflectRows(double* X, int ldx, int count, const double* v, int c_first, int len, double tau) {
+/// [c_first, len); rn[0, count) receives the rows' squared norms over (c_first, len),
+/// the rank test of the next row. The lanes past count in the last packet are
+/// read and written back unchanged (their update is masked to zero). This is the
+/// sequential part of the level (each row waits for the previous reflection), so
+/// the sums run in four chains.
+inline void reflectRows(double* X, int ldx, int count, const double* v, int c_first, int len, double tau,
+                        double* rn) {
+  auto col = [&](double* Xp, int c) { return PacketMap(Xp + static_cast<std::ptrdiff_t>(c) * ldx); };
   for (int p = 0; p < packets(count); ++p) {
     double* Xp = X + kLanes * p;
-    Packet d0 = Packet::Zero(), d1 = Packet::Zero();  // two chains: the sum is latency-bound
+    Packet d[4] = {Packet::Zero(), Packet::Zero(), Packet::Zero(), Packet::Zero()};
     int c = c_first;
-    for (; c + 1 < len; c += 2) {
-      d0 += v[c] * ConstPacketMap(Xp + static_cast<std::ptrdiff_t>(c) * ldx);
-      d1 += v[c + 1] * ConstPacketMap(Xp + static_cast<std::ptrdiff_t>(c + 1) * ldx);
+    for (; c + 3 < len; c += 4)
+      for (int t = 0; t < 4; ++t) d[t] += v[c + t] * col(Xp, c + t);
+    for (; c < len; ++c) d[0] += v[c] * col(Xp, c);
+    Packet dt = tau * ((d[0] + d[1]) + (d[2] + d[3]));
+    if (count - kLanes * p < kLanes) dt = dt.cwiseProduct(laneMask(count - kLanes * p));
+    col(Xp, c_first) -= v[c_first] * dt;
+    Packet s[4] = {Packet::Zero(), Packet::Zero(), Packet::Zero(), Packet::Zero()};
+    c = c_first + 1;
+    for (; c + 3 < len; c += 4)
+      for (int t = 0; t < 4; ++t) {
+        auto x = col(Xp, c + t);
+        const Packet xn = x - v[c + t] * dt;
+        x = xn;
+        s[t] += xn.cwiseProduct(xn);
+      }
+    for (; c < len; ++c) {
+      auto x = col(Xp, c);
+      const Packet xn = x - v[c] * dt;
+      x = xn;
+      s[0] += xn.cwiseProduct(xn);
     }
-    if (c < len) d0 += v[c] * ConstPacketMap(Xp + static_cast<std::ptrdiff_t>(c) * ldx);
-    Packet d = tau * (d0 + d1);
-    if (count - kLanes * p < kLanes) d = d.cwiseProduct(laneMask(count - kLanes * p));
-    for (c = c_first; c < len; ++c) PacketMap(Xp + static_cast<std::ptrdiff_t>(c) * ldx) -= v[c] * d;
+    PacketMap(rn + kLanes * p) = (s[0] + s[1]) + (s[2] + s[3]);
+  }
+}
+
+/// rn[0, count) = squared norms of rows [0, count) of X over columns [0, len).
+inline void rowSquaredNorms(const double* X, int ldx, int count, int len, double* rn) {
+  for (int p = 0; p < packets(count); ++p) {
+    Packet s0 = Packet::Zero(), s1 = Packet::Zero();
+    int c = 0;
+    for (; c + 1 < len; c += 2) {
+      const Packet xa = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+      const Packet xb = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c + 1) * ldx);
+      s0 += xa.cwiseProduct(xa);
+      s1 += xb.cwiseProduct(xb);
+    }
+    if (c < len) {
+      const Packet xa = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+      s0 += xa.cwiseProduct(xa);
+    }
+    PacketMap(rn + kLanes * p) = s0 + s1;
   }
 }
 
@@ -167,7 +228,7 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   const double threshold = options.rank_threshold;
   double* const M = ws.eq_M.data();  // column-major, stride ldr
   double* const V = ws.eq_V.data();  // column j: reflection of coordinate j (stride ld)
-  double* const T = ws.eq_T.data();  // row-major, stride ld
+  double* const T = ws.eq_T.data();  // column-major, stride ld
   double* const y = ws.eq_y.data();
   double* const b = ws.eq_b.data();
   double* const f = ws.eq_f.data();
@@ -175,8 +236,23 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   for (int k = 0; k < ws.levels; ++k) {
     const int m = ws.level_rows[k];
     if (m == 0) continue;
-    ws.eq_M.middleRows(ws.level_offset[k], m) = p.levels[k].A;
-    ws.eq_b.segment(ws.level_offset[k], m) = p.levels[k].lb;
+    // By packets (Eigen's block assignment pays its alignment logic per column of
+    // a few rows). A column's last packet may run into the next columns of A and
+    // into the next rows of M: those are the next level's (copied after) or the
+    // padding (zeroed after); near the end of A the copy is scalar.
+    const double* A = p.levels[k].A.data();
+    const double* A_end = A + static_cast<std::ptrdiff_t>(m) * n;
+    double* dst = M + ws.level_offset[k];
+    for (int c = 0; c < n; ++c) {
+      const double* src = A + static_cast<std::ptrdiff_t>(c) * m;
+      double* out = dst + static_cast<std::ptrdiff_t>(c) * ldr;
+      int i = 0;
+      for (; i + kLanes <= m; i += kLanes) PacketMap(out + i) = ConstPacketMap(src + i);
+      if (i < m && src + i + kLanes <= A_end) PacketMap(out + i) = ConstPacketMap(src + i);
+      else
+        for (; i < m; ++i) out[i] = src[i];
+    }
+    for (int i = 0; i < m; ++i) b[ws.level_offset[k] + i] = p.levels[k].lb[i];
   }
   // The padding rows must be zero for the packet kernels (a NaN of a failed
   // solve would otherwise survive in them).
@@ -202,21 +278,16 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     // reflection is applied at once to the level's next rows.
     int r = 0;
     ws.nrows.clear();
+    double* const T_k = T + static_cast<std::ptrdiff_t>(c0) * ld + c0;  // the level's T
+    double* const rn = ws.eq_rn.data();  // rn[i]: squared norm of row i beyond the current pivot
+    if (nf > 0) rowSquaredNorms(Mc0 + o, ldr, m, nf, rn);
     for (int i = 0; i < m; ++i) {
       const int g = o + i;
       if (r >= nf) {
         ws.nrows.push_back(i);
         continue;
       }
-      double rho2a = 0, rho2b = 0;
-      int c = r;
-      for (; c + 1 < nf; c += 2) {
-        const double xa = at(g, c0 + c), xb = at(g, c0 + c + 1);
-        rho2a += xa * xa;
-        rho2b += xb * xb;
-      }
-      if (c < nf) rho2a += at(g, c0 + c) * at(g, c0 + c);
-      const double rho = std::sqrt(rho2a + rho2b);
+      const double rho = std::sqrt(rn[i]);
       if (rho > threshold * std::max(1.0, ws.rows[g].norm)) {
         // Reflection H_r mapping the row's x[r:] to beta e_0 (x H_r = [.., beta, 0 ...]).
         const double alpha = at(g, c0 + r);
@@ -233,24 +304,25 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
         }
         at(g, c0 + r) = beta;
         ws.eq_tau[c0 + r] = tau;
-        // T(0:r, r) = -tau T(0:r, 0:r) V(:, 0:r)^T v_r (larft), T by rows.
-        double* Tr = T + static_cast<std::ptrdiff_t>(r) * ld;
-        std::fill(Tr, Tr + r, 0.0);
-        Tr[r] = tau;
+        // T(0:r, r) = -tau T(0:r, 0:r) V(:, 0:r)^T v_r (larft), a sum of T's
+        // columns (zero below their diagonal, so the packets' extra lanes get 0).
+        double* Tr = T_k + static_cast<std::ptrdiff_t>(r) * ld;
         if (r > 0) {
           double* d = ws.eq_d.data();
           dotAll(v, V + static_cast<std::ptrdiff_t>(c0) * ld + c0, ld, packets(nf), r, d);
-          for (int a = 0; a < r; ++a) {
-            double s = 0;
-            for (int q = a; q < r; ++q) s += T[static_cast<std::ptrdiff_t>(a) * ld + q] * d[q];
-            T[static_cast<std::ptrdiff_t>(a) * ld + r] = -tau * s;
+          for (int pk = 0; pk < packets(r); ++pk) {
+            Packet t = Packet::Zero();
+            for (int j = kLanes * pk; j < r; ++j) t += d[j] * ConstPacketMap(T_k + static_cast<std::ptrdiff_t>(j) * ld + kLanes * pk);
+            PacketMap(Tr + kLanes * pk) = -tau * t;
           }
         }
-        if (i + 1 < m) reflectRows(Mc0 + g + 1, ldr, m - i - 1, v, r, nf, tau);
+        Tr[r] = tau;
+        std::fill(Tr + r + 1, Tr + nf, 0.0);
+        if (i + 1 < m) reflectRows(Mc0 + g + 1, ldr, m - i - 1, v, r, nf, tau, rn + i + 1);
         ws.lrow_of[r] = i;
         ++r;
       } else {
-        for (c = r; c < nf; ++c) at(g, c0 + c) = 0.0;
+        for (int c = r; c < nf; ++c) at(g, c0 + c) = 0.0;
         ws.nrows.push_back(i);
       }
     }
@@ -259,7 +331,7 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     // When the level takes the last free columns, the rows below have nothing left to
     // decide (their multipliers read A, not M) and are not transformed.
     if (r > 0 && c0 + r < n) {
-      const LevelReflector H{V + static_cast<std::ptrdiff_t>(c0) * ld + c0, T, ld, nf};
+      const LevelReflector H{V + static_cast<std::ptrdiff_t>(c0) * ld + c0, T_k, ld, nf};
       const int first = o + m;
       for (int pk = 0; pk < packets(total - first); ++pk)
         applyToRowPacket(H, r, Mc0 + first + kLanes * pk, ldr, ws.eq_XV.data(), ws.eq_XV.data() + kLanes * r);
@@ -332,25 +404,38 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
         for (int q = 0; q < nN; ++q) N0[q * ld + pp] = 0.0;
       }
     }
-    // Forward substitution on the L rows: y_k = L_k^{-1} f_k, eq. (31).
+    // Forward substitution on the L rows: y_k = L_k^{-1} f_k, eq. (31). The
+    // reciprocals first: a division would sit on the chain from y_p to y_{p+1}.
+    double* const inv = ws.eq_d.data();
+    for (int pp = 0; pp < r; ++pp) inv[pp] = 1.0 / S(o + pp, pp);
     for (int pp = 0; pp < r; ++pp) {
       const double* lr = S.row(o + pp).data();
       double s = f[o + pp];
       for (int q = 0; q < pp; ++q) s -= lr[q] * y[c0 + q];
-      y[c0 + pp] = s / lr[pp];
+      y[c0 + pp] = s * inv[pp];
     }
     c0 += r;
   }
   ws.eq_rank = c0;
   // u = Y y, Y = H_0 H_1 ... H_{c0-1}: the coordinates beyond c0 stay 0 (minimum norm).
+  // Level by level, last first: y[c0:] -= V_k T_k V_k^T y[c0:].
   std::fill(y + c0, y + ld, 0.0);
-  for (int pp = c0 - 1; pp >= 0; --pp) {
-    const double* v = V + static_cast<std::ptrdiff_t>(pp) * ld + pp;
-    const int np = packets(n - pp);
-    double dv;
-    dotColumns<1>(y + pp, v, ld, np, &dv);
-    dv *= ws.eq_tau[pp];
-    for (int pk = 0; pk < np; ++pk) PacketMap(y + pp + kLanes * pk) -= dv * ConstPacketMap(v + kLanes * pk);
+  for (int k = ws.levels - 1; k >= 0; --k) {
+    const Block& B = ws.blocks[2 * k + 1];
+    const int r = B.r, ck = B.c0;
+    if (r == 0) continue;
+    const double* Vk = V + static_cast<std::ptrdiff_t>(ck) * ld + ck;
+    const double* Tk = T + static_cast<std::ptrdiff_t>(ck) * ld + ck;
+    const int np = packets(n - ck);
+    double* d = ws.eq_d.data();
+    double* w = ws.eq_w.data();
+    dotAll(y + ck, Vk, ld, np, r, d);
+    for (int pk = 0; pk < packets(r); ++pk) {  // w = T d
+      Packet t = Packet::Zero();
+      for (int j = kLanes * pk; j < r; ++j) t += d[j] * ConstPacketMap(Tk + static_cast<std::ptrdiff_t>(j) * ld + kLanes * pk);
+      PacketMap(w + kLanes * pk) = t;
+    }
+    subtractAll(y + ck, Vk, ld, np, r, w);
   }
   ws.u = ws.eq_y.head(n);
   return Status::Optimal;

@@ -82,6 +82,7 @@ bool Workspace::resize(const Problem& p) {
   eq_V.setZero(eq_ld, n);
   eq_tau.resize(n);
   eq_T.setZero(static_cast<Eigen::Index>(n) * eq_ld);
+  eq_rn.setZero(max_level_rows + kEqLanes);
   eq_d.setZero(eq_ld);
   eq_w.setZero(eq_ld);
   eq_XV.setZero(static_cast<Eigen::Index>(std::max(n, 1)) * 2 * kEqLanes);

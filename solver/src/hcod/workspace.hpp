@@ -115,7 +115,10 @@ class Workspace {
   int eq_ld = 0;
   Eigen::MatrixXd eq_V;   ///< Householder vectors, one per coordinate (eq_ld x n, rows >= n zero)
   Eigen::VectorXd eq_tau;
-  Eigen::VectorXd eq_T;   ///< compact-WY T of the current level, by rows (n rows of stride eq_ld)
+  /// Compact-WY T of every level, by rows (n rows of stride eq_ld): level k's
+  /// block at rows and columns [c0, c0 + r).
+  Eigen::VectorXd eq_T;
+  Eigen::VectorXd eq_rn;  ///< squared norms of the level's rows beyond the current pivot (rows + 8)
   Eigen::VectorXd eq_d, eq_w;  ///< scratch of the WY products (eq_ld)
   Eigen::VectorXd eq_XV;  ///< scratch: X V and (X V) T of one packet of rows (n packets)
   /// Per level, its rows in W order (L rows, then N rows; row o + q of the level's
