@@ -34,8 +34,10 @@ void detectScaledIdentity(detail::Workspace& ws, int k, const Level& L) {
 }
 
 /// Copies bounds, recognises simple-bound rows (one non-zero) and row norms.
-/// Returns true when every row is an equality.
-bool prepareRows(detail::Workspace& ws, const Problem& p) {
+/// Returns true when every row is an equality. An equality-only stack for the
+/// fast path (fast_equalities) stops after the bounds: that path reads the
+/// levels' A itself and computes the row norms on its own copy.
+bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities) {
   bool equality_only = true;
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
@@ -52,6 +54,10 @@ bool prepareRows(detail::Workspace& ws, const Problem& p) {
       r.bound_var = -1;
       r.bound_coef = 0;
     }
+  }
+  if (equality_only && fast_equalities) return true;
+  for (int k = 0; k < ws.levels; ++k) {
+    const Level& L = p.levels[k];
     // Row-major copy, then one contiguous pass per row: non-zeros and norm.
     if (L.rows() > 0) ws.A.middleRows(ws.level_offset[k], L.rows()) = L.A;
     for (int i = 0; i < L.rows(); ++i) {
@@ -124,7 +130,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
   ws_->problem = &problem;
   ws_->t_decomposition = 0;
   ws_->t_warm = 0;
-  const bool equality_only = prepareRows(*ws_, problem);
+  const bool equality_only = prepareRows(*ws_, problem, options_.damping == 0.0);
 
   Status status;
   if (equality_only && options_.damping == 0.0) {

@@ -257,6 +257,9 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   // The padding rows must be zero for the packet kernels (a NaN of a failed
   // solve would otherwise survive in them).
   ws.eq_M.bottomRows(ldr - total).setZero();
+  // Row norms for the rank test (prepareRows leaves them to this path).
+  rowSquaredNorms(M, ldr, total, n, f);
+  for (int g = 0; g < total; ++g) ws.rows[g].norm = std::sqrt(f[g]);
   auto at = [&](int g, int c) -> double& { return M[g + static_cast<std::ptrdiff_t>(c) * ldr]; };
 
   int c0 = 0;  // columns (coordinates) fixed by the levels above
@@ -449,12 +452,12 @@ void equalityMultipliers(Workspace& ws, int k, Eigen::Ref<Eigen::VectorXd> lambd
   lambda.setZero();
   const int o = ws.level_offset[k];
   const Level& Lk = p.levels[k];
-  ws.g.setZero();
-  for (int i = 0; i < Lk.rows(); ++i) {
-    const double w = ws.rowDot(o + i, ws.u) - Lk.lb[i];
-    lambda[o + i] = w;
-    ws.addRowTo(o + i, -w, ws.g);
-  }
+  // The levels' A directly: on this path prepareRows makes no row-major copy.
+  auto wk = lambda.segment(o, Lk.rows());
+  wk.noalias() = Lk.A * ws.u;
+  wk -= Lk.lb;
+  ws.g.noalias() = Lk.A.transpose() * wk;
+  ws.g = -ws.g;
   // g_y = Y^T g = H_{r-1} ... H_0 g
   for (int pp = 0; pp < ws.eq_rank; ++pp) {
     auto v = ws.eq_V.col(pp).segment(pp, n - pp);

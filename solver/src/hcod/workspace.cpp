@@ -88,7 +88,7 @@ bool Workspace::resize(const Problem& p) {
   eq_XV.setZero(static_cast<Eigen::Index>(std::max(n, 1)) * 2 * kEqLanes);
   eq_S.setZero(std::max(total, 1), eq_ld);
   eq_b.setZero(std::max(total, 1) + kEqLanes);
-  eq_f.setZero(std::max(total, 1));
+  eq_f.setZero(std::max(total, 1) + kEqLanes);
   eq_F.setZero(std::max(total, 1), n);
   eq_ftau.setZero(n);
   eq_y.setZero(eq_ld);

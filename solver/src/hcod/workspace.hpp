@@ -125,7 +125,7 @@ class Workspace {
   /// range): the coordinates on the level's own columns, folded (row-major, total x eq_ld).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> eq_S;
   Eigen::VectorXd eq_b;   ///< stacked targets, then each level's e_k - M_k y_{<k} (total + 8)
-  Eigen::VectorXd eq_f;   ///< per level, f = V^T (e_k - M_k y_{<k}) in W order, folded
+  Eigen::VectorXd eq_f;   ///< per level, f = V^T (e_k - M_k y_{<k}) in W order, folded (total + 8)
   Eigen::MatrixXd eq_F;   ///< per level, column c0 + p: the N-row part of the fold reflection p
   Eigen::VectorXd eq_ftau;
   Eigen::VectorXd eq_y;   ///< y, then u (eq_ld, zero beyond the rank)
