@@ -254,9 +254,9 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     }
     for (int i = 0; i < m; ++i) b[ws.level_offset[k] + i] = p.levels[k].lb[i];
   }
-  // The padding rows must be zero for the packet kernels (a NaN of a failed
-  // solve would otherwise survive in them).
-  ws.eq_M.bottomRows(ldr - total).setZero();
+  // The padding rows (and the copy's overrun into them) are never cleared: every
+  // kernel on packets of rows works lane by lane, so a padding lane only ever
+  // meets itself, and its results are not read.
   // Row norms for the rank test (prepareRows leaves them to this path).
   rowSquaredNorms(M, ldr, total, n, f);
   for (int g = 0; g < total; ++g) ws.rows[g].norm = std::sqrt(f[g]);
@@ -284,6 +284,7 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     double* const T_k = T + static_cast<std::ptrdiff_t>(c0) * ld + c0;  // the level's T
     double* const rn = ws.eq_rn.data();  // rn[i]: squared norm of row i beyond the current pivot
     if (nf > 0) rowSquaredNorms(Mc0 + o, ldr, m, nf, rn);
+    const int tp = packets(std::min(m, nf));  // packets of the level's T columns
     for (int i = 0; i < m; ++i) {
       const int g = o + i;
       if (r >= nf) {
@@ -296,20 +297,22 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
         const double alpha = at(g, c0 + r);
         const double beta = alpha >= 0 ? -rho : rho;
         const double tau = (beta - alpha) / beta;
+        // v: zero above r (whole packets, then overwritten from r on; the rows they
+        // reach past nf are the zero padding), 1 at r. The row's own entries beyond
+        // r are left as they are: only its columns < r + 1 are read again (the copy
+        // into S writes the zeros of L).
         double* v = V + static_cast<std::ptrdiff_t>(c0 + r) * ld + c0;  // column c0 + r from row c0
-        std::fill(v, v + r, 0.0);
+        for (int pk = 0; pk < packets(r); ++pk) PacketMap(v + kLanes * pk).setZero();
         v[r] = 1.0;
         const double scale = 1.0 / (alpha - beta);
-        for (int j = r + 1; j < nf; ++j) {
-          double& x = at(g, c0 + j);
-          v[j] = x * scale;
-          x = 0.0;
-        }
+        for (int j = r + 1; j < nf; ++j) v[j] = at(g, c0 + j) * scale;
         at(g, c0 + r) = beta;
         ws.eq_tau[c0 + r] = tau;
         // T(0:r, r) = -tau T(0:r, 0:r) V(:, 0:r)^T v_r (larft), a sum of T's
-        // columns (zero below their diagonal, so the packets' extra lanes get 0).
+        // columns. The columns are zero below their diagonal up to the level's last
+        // packet (tp), so that the packets' extra lanes get 0.
         double* Tr = T_k + static_cast<std::ptrdiff_t>(r) * ld;
+        for (int pk = r / kLanes; pk < tp; ++pk) PacketMap(Tr + kLanes * pk).setZero();
         if (r > 0) {
           double* d = ws.eq_d.data();
           dotAll(v, V + static_cast<std::ptrdiff_t>(c0) * ld + c0, ld, packets(nf), r, d);
@@ -320,7 +323,6 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
           }
         }
         Tr[r] = tau;
-        std::fill(Tr + r + 1, Tr + nf, 0.0);
         if (i + 1 < m) reflectRows(Mc0 + g + 1, ldr, m - i - 1, v, r, nf, tau, rn + i + 1);
         ws.lrow_of[r] = i;
         ++r;
@@ -357,12 +359,14 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     int* const order = ws.eq_lrow.data() + o;
     for (int q = 0; q < r; ++q) order[q] = ws.lrow_of[q];
     for (int q = 0; q < nN; ++q) order[r + q] = ws.nrows[q];
-    const int rpad = kLanes * packets(r);
+    // Zero first (whole packets), then the entries: L row q has q + 1 (lower
+    // triangular), an N row r (it is zero from its rank test on).
     for (int q = 0; q < m; ++q) {
       double* sq = S.row(o + q).data();
       const int g = o + order[q];
-      for (int c = 0; c < r; ++c) sq[c] = at(g, c0 + c);
-      std::fill(sq + r, sq + rpad, 0.0);
+      for (int pk = 0; pk < packets(r); ++pk) PacketMap(sq + kLanes * pk).setZero();
+      const int len = q < r ? q + 1 : r;
+      for (int c = 0; c < len; ++c) sq[c] = at(g, c0 + c);
       f[o + q] = b[g];
     }
     // Fold the N rows into the L rows from the left (the level's least squares needs

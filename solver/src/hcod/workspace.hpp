@@ -107,7 +107,7 @@ class Workspace {
   // --- equality-only fast path (equality_fast_path.cpp) ---
   /// Stacked rows, reduced in place, column-major (eq_ldr x n): the products
   /// with the rows of the levels below run on packets of 8 rows. eq_ldr >=
-  /// total + 7; the rows beyond total are kept zero.
+  /// total + 7; the rows beyond total are padding (never read as results).
   int eq_ldr = 0;
   Eigen::MatrixXd eq_M;
   /// Stride of the column buffers (V, T rows, y): >= n + 7, so that a segment
