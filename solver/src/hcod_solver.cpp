@@ -133,7 +133,8 @@ const Result& HcodSolver::solve(const Problem& problem) {
   const bool equality_only = prepareRows(*ws_, problem, options_.damping == 0.0);
 
   Status status;
-  if (equality_only && options_.damping == 0.0) {
+  const bool equality_fast = equality_only && options_.damping == 0.0;
+  if (equality_fast) {
     status = detail::solveEqualityOnly(*ws_, options_);
     ws_->iterations = 0;
     if (options_.compute_multipliers)
@@ -158,7 +159,8 @@ const Result& HcodSolver::solve(const Problem& problem) {
     if (status == Status::Optimal && options_.time_warm_start) rememberActiveSets(*ws_);
     else if (status != Status::Optimal) reset();
   }
-  computeSlacks(problem, res.u, res.w);
+  if (equality_fast) detail::equalitySlacks(*ws_, res.w);
+  else computeSlacks(problem, res.u, res.w);
   fillActiveSets(*ws_, res);
   const double total_us = std::chrono::duration<double, std::micro>(Clock::now() - t_start).count();
   res.timings.total_us = total_us;

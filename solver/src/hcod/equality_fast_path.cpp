@@ -83,29 +83,39 @@ inline void subtractAll(double* x, const double* V, int ldv, int np, int r, cons
 
 // --- packets of 8 rows of the column-major stacked rows (column stride ldx) ---
 
-/// XV_q = sum_{c in [c_first, len)} X[:, c] V[c, q] for C columns of V.
-template <int C>
+/// For P consecutive packets of rows (P = 2 shares each load of V between two):
+/// XV(q, p) = sum_{c in [c_first, len)} X_p[:, c] V[c, q] for C columns of V,
+/// stored at XV + kLanes (q P + p).
+template <int P, int C>
 inline void rowsTimesV(const double* X, int ldx, const double* V, int ldv, int c_first, int len, double* XV) {
-  Packet acc[C];
-  for (int q = 0; q < C; ++q) acc[q].setZero();
+  Packet acc[P][C];
+  for (int p = 0; p < P; ++p)
+    for (int q = 0; q < C; ++q) acc[p][q].setZero();
   for (int c = c_first; c < len; ++c) {
-    const Packet x = ConstPacketMap(X + static_cast<std::ptrdiff_t>(c) * ldx);
-    for (int q = 0; q < C; ++q) acc[q] += V[c + q * ldv] * x;
+    Packet x[P];
+    for (int p = 0; p < P; ++p) x[p] = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+    for (int q = 0; q < C; ++q) {
+      const double vq = V[c + q * ldv];
+      for (int p = 0; p < P; ++p) acc[p][q] += vq * x[p];
+    }
   }
-  for (int q = 0; q < C; ++q) PacketMap(XV + kLanes * q) = acc[q];
+  for (int p = 0; p < P; ++p)
+    for (int q = 0; q < C; ++q) PacketMap(XV + kLanes * (q * P + p)) = acc[p][q];
 }
 
-/// X[:, c] -= sum_q W_q V[c, q] for C columns of V, c in [c_first, len).
-template <int C>
+/// X_p[:, c] -= sum_q W(q, p) V[c, q] for C columns of V, c in [c_first, len).
+template <int P, int C>
 inline void rowsMinusWVt(double* X, int ldx, const double* V, int ldv, int c_first, int len, const double* W) {
-  Packet w[C];
-  for (int q = 0; q < C; ++q) w[q] = ConstPacketMap(W + kLanes * q);
-  for (int c = c_first; c < len; ++c) {
-    PacketMap x(X + static_cast<std::ptrdiff_t>(c) * ldx);
-    Packet t = x;
-    for (int q = 0; q < C; ++q) t -= V[c + q * ldv] * w[q];
-    x = t;
-  }
+  Packet w[P][C];
+  for (int p = 0; p < P; ++p)
+    for (int q = 0; q < C; ++q) w[p][q] = ConstPacketMap(W + kLanes * (q * P + p));
+  for (int c = c_first; c < len; ++c)
+    for (int p = 0; p < P; ++p) {
+      PacketMap x(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+      Packet t = x;
+      for (int q = 0; q < C; ++q) t -= V[c + q * ldv] * w[p][q];
+      x = t;
+    }
 }
 
 /// The reflections of one level in compact WY form, H_0 H_1 ... H_{r-1} = I - V T V^T
@@ -118,44 +128,47 @@ struct LevelReflector {
   int nf;           ///< free columns of the level (rows of V)
 };
 
-/// X <- X H_0 ... H_{r-1} = X - ((X V) T) V^T for a packet of 8 rows (X: their
+/// X <- X H_0 ... H_{r-1} = X - ((X V) T) V^T for P packets of 8 rows (X: their
 /// first free column). Reflection q is zero above its row q, so chunk j0 of the
-/// products starts at column j0.
-inline void applyToRowPacket(const LevelReflector& H, int r, double* X, int ldx, double* XV, double* W) {
+/// products starts at column j0. Scratch XV and W: kLanes r P each.
+template <int P>
+inline void applyToRowPackets(const LevelReflector& H, int r, double* X, int ldx, double* XV, double* W) {
   constexpr int kChunk = 8;  // reflections whose X V stays in registers
   for (int j0 = 0; j0 < r; j0 += kChunk) {
     const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
-    double* out = XV + kLanes * j0;
+    double* out = XV + kLanes * P * j0;
     switch (std::min(kChunk, r - j0)) {
-      case 8: rowsTimesV<8>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 7: rowsTimesV<7>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 6: rowsTimesV<6>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 5: rowsTimesV<5>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 4: rowsTimesV<4>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 3: rowsTimesV<3>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 2: rowsTimesV<2>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      default: rowsTimesV<1>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 8: rowsTimesV<P, 8>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 7: rowsTimesV<P, 7>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 6: rowsTimesV<P, 6>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 5: rowsTimesV<P, 5>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 4: rowsTimesV<P, 4>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 3: rowsTimesV<P, 3>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 2: rowsTimesV<P, 2>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      default: rowsTimesV<P, 1>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
     }
   }
-  // W_j = sum_{q <= j} XV_q T(q, j)
+  // W(j, p) = sum_{q <= j} XV(q, p) T(q, j)
   for (int j = 0; j < r; ++j) {
     const double* Tj = H.T + static_cast<std::ptrdiff_t>(j) * H.ld;
-    Packet s = Tj[0] * ConstPacketMap(XV);
-    for (int q = 1; q <= j; ++q) s += Tj[q] * ConstPacketMap(XV + kLanes * q);
-    PacketMap(W + kLanes * j) = s;
+    for (int p = 0; p < P; ++p) {
+      Packet s = Tj[0] * ConstPacketMap(XV + kLanes * p);
+      for (int q = 1; q <= j; ++q) s += Tj[q] * ConstPacketMap(XV + kLanes * (q * P + p));
+      PacketMap(W + kLanes * (j * P + p)) = s;
+    }
   }
   for (int j0 = 0; j0 < r; j0 += kChunk) {
     const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
-    const double* in = W + kLanes * j0;
+    const double* in = W + kLanes * P * j0;
     switch (std::min(kChunk, r - j0)) {
-      case 8: rowsMinusWVt<8>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 7: rowsMinusWVt<7>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 6: rowsMinusWVt<6>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 5: rowsMinusWVt<5>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 4: rowsMinusWVt<4>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 3: rowsMinusWVt<3>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 2: rowsMinusWVt<2>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      default: rowsMinusWVt<1>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 8: rowsMinusWVt<P, 8>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 7: rowsMinusWVt<P, 7>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 6: rowsMinusWVt<P, 6>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 5: rowsMinusWVt<P, 5>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 4: rowsMinusWVt<P, 4>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 3: rowsMinusWVt<P, 3>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 2: rowsMinusWVt<P, 2>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      default: rowsMinusWVt<P, 1>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
     }
   }
 }
@@ -338,8 +351,12 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     if (r > 0 && c0 + r < n) {
       const LevelReflector H{V + static_cast<std::ptrdiff_t>(c0) * ld + c0, T_k, ld, nf};
       const int first = o + m;
-      for (int pk = 0; pk < packets(total - first); ++pk)
-        applyToRowPacket(H, r, Mc0 + first + kLanes * pk, ldr, ws.eq_XV.data(), ws.eq_XV.data() + kLanes * r);
+      const int np = packets(total - first);
+      double* const XV = ws.eq_XV.data();
+      double* const W = XV + 2 * kLanes * r;
+      int pk = 0;
+      for (; pk + 2 <= np; pk += 2) applyToRowPackets<2>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
+      if (pk < np) applyToRowPackets<1>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
     }
     // Targets of the level in its coordinates: e_k - M_k y_{<k} (eq. 31), in place in b.
     for (int pk = 0; pk < packets(m) && c0 > 0; ++pk) {
@@ -446,6 +463,40 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   }
   ws.u = ws.eq_y.head(n);
   return Status::Optimal;
+}
+
+void equalitySlacks(Workspace& ws, std::vector<Eigen::VectorXd>& w) {
+  // w_k = A_k u - e_k (an equality's slack, computeSlacks' clamp is the identity
+  // here), by packets of rows of the column-major A_k, accumulated in eq_b (free
+  // after the solve; its kLanes spare entries take the last packet's overrun).
+  const Problem& p = *ws.problem;
+  const int n = ws.n;
+  double* const acc = ws.eq_b.data();
+  const double* u = ws.u.data();
+  w.resize(ws.levels);
+  for (int k = 0; k < ws.levels; ++k) {
+    const int m = ws.level_rows[k];
+    w[k].resize(m);
+    if (m == 0) continue;
+    const double* A = p.levels[k].A.data();
+    const double* A_end = A + static_cast<std::ptrdiff_t>(m) * n;
+    for (int pk = 0; pk < packets(m); ++pk) {
+      Packet s0 = Packet::Zero(), s1 = Packet::Zero();  // two chains
+      const double* a = A + kLanes * pk;
+      int c = 0;
+      // Whole packets while they stay inside A (the overrun lanes read the next column).
+      for (; c + 1 < n && a + static_cast<std::ptrdiff_t>(c + 1) * m + kLanes <= A_end; c += 2) {
+        s0 += u[c] * ConstPacketMap(a + static_cast<std::ptrdiff_t>(c) * m);
+        s1 += u[c + 1] * ConstPacketMap(a + static_cast<std::ptrdiff_t>(c + 1) * m);
+      }
+      s0 += s1;
+      PacketMap(acc + kLanes * pk) = s0;
+      const int valid = std::min(kLanes, m - kLanes * pk);
+      for (; c < n; ++c)
+        for (int l = 0; l < valid; ++l) acc[kLanes * pk + l] += u[c] * a[static_cast<std::ptrdiff_t>(c) * m + l];
+    }
+    for (int i = 0; i < m; ++i) w[k][i] = acc[i] - p.levels[k].lb[i];
+  }
 }
 
 void equalityMultipliers(Workspace& ws, int k, Eigen::Ref<Eigen::VectorXd> lambda) {

@@ -10,6 +10,9 @@ namespace hqp::detail {
 /// Solves a problem whose rows are all equalities; fills ws.u (minimum norm).
 Status solveEqualityOnly(Workspace& ws, const SolverOptions& options);
 
+/// Result::w after solveEqualityOnly (as computeSlacks, without its generic products).
+void equalitySlacks(Workspace& ws, std::vector<Eigen::VectorXd>& w);
+
 /// Multipliers of level k's problem (Result::lambda[k]) after solveEqualityOnly.
 void equalityMultipliers(Workspace& ws, int k, Eigen::Ref<Eigen::VectorXd> lambda);
 

@@ -85,7 +85,7 @@ bool Workspace::resize(const Problem& p) {
   eq_rn.setZero(max_level_rows + kEqLanes);
   eq_d.setZero(eq_ld);
   eq_w.setZero(eq_ld);
-  eq_XV.setZero(static_cast<Eigen::Index>(std::max(n, 1)) * 2 * kEqLanes);
+  eq_XV.setZero(static_cast<Eigen::Index>(std::max(n, 1)) * 4 * kEqLanes);
   eq_S.setZero(std::max(total, 1), eq_ld);
   eq_b.setZero(std::max(total, 1) + kEqLanes);
   eq_f.setZero(std::max(total, 1) + kEqLanes);

@@ -120,7 +120,7 @@ class Workspace {
   Eigen::VectorXd eq_T;
   Eigen::VectorXd eq_rn;  ///< squared norms of the level's rows beyond the current pivot (rows + 8)
   Eigen::VectorXd eq_d, eq_w;  ///< scratch of the WY products (eq_ld)
-  Eigen::VectorXd eq_XV;  ///< scratch: X V and (X V) T of one packet of rows (n packets)
+  Eigen::VectorXd eq_XV;  ///< scratch: X V and (X V) T of two packets of rows (2 n packets each)
   /// Per level, its rows in W order (L rows, then N rows; row o + q of the level's
   /// range): the coordinates on the level's own columns, folded (row-major, total x eq_ld).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> eq_S;
