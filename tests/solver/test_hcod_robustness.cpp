@@ -813,6 +813,58 @@ TEST(HcodRobustness, MultipliersSatisfyStationarityWithCorrectSigns) {
               strict_sign_violations);
 }
 
+TEST(HcodRobustness, EqualityStackMultipliersWithDependentAndConflictingRows) {
+  // The equality-only fast path folds a level's dependent rows into its L rows
+  // by reflections from the left and gives lambda from those reflections: stacks
+  // whose levels repeat their own and higher rows with other targets (so that
+  // every level has N rows and conflicts), against stationarity, the SVD
+  // recursion's violations and u.
+  HcodSolver hcod;
+  SvdRecursionSolver svd;
+  int failures = 0, dependent_levels = 0;
+  std::string first;
+  for (std::uint32_t seed = 0; seed < 60; ++seed) {
+    std::mt19937 rng(500 + seed);
+    RandomHlspOptions o;
+    o.n = 8 + static_cast<int>(seed % 25);
+    o.equality_only = true;
+    o.conflict_noise = 0.3;
+    const int levels = 2 + static_cast<int>(seed % 4);
+    for (int k = 0; k < levels; ++k) {
+      RandomLevelSpec s;
+      s.rows = 2 + static_cast<int>((seed + k) % 7);
+      s.rank_free = std::max(1, s.rows - 2);
+      s.rank_linked = k == 0 ? 0 : 1;
+      o.levels.push_back(s);
+    }
+    Problem p = randomHlsp(o, rng);
+    std::normal_distribution<double> shift(0.0, 1.0);
+    for (int k = 0; k < levels; ++k) {
+      Level& L = p.levels[k];
+      const Eigen::RowVectorXd own = L.A.row(0);
+      const double t = L.lb[0] + shift(rng);
+      L.addRow(own, t, t);  // a repeated row of the level, another target
+      if (k > 0) {
+        const Eigen::RowVectorXd higher = 2.0 * p.levels[k - 1].A.row(0);
+        const double th = shift(rng);
+        L.addRow(higher, th, th);  // a higher level's row: no free column left for it
+      }
+      ++dependent_levels;
+    }
+    const Result& r = hcod.solve(p);
+    ASSERT_EQ(r.status, Status::Optimal) << seed;
+    std::string why = checkMultipliers(p, r);
+    const Result ref = svd.solve(p);
+    ASSERT_EQ(ref.status, Status::Optimal) << seed;
+    const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
+    if (!cmp.agree) why += "violations differ from the SVD recursion: " + cmp.message;
+    if ((r.u - ref.u).norm() > 1e-7 * (1 + ref.u.norm())) why += "u differs from the SVD recursion; ";
+    if (!why.empty() && failures++ == 0) first = "seed " + std::to_string(seed) + ": " + why;
+  }
+  EXPECT_EQ(failures, 0) << first;
+  EXPECT_GE(dependent_levels, 150);
+}
+
 TEST(HcodRobustness, MultipliersOfAKnownProblem) {
   // Level 0: u0 <= 1. Level 1: u0 = 3 (violated by 2). Stationarity:
   // a1^T w1 + a0^T lambda0 = 0 -> w1 = -2 (u0 - 3), lambda0 = 2 >= 0 (upper).
