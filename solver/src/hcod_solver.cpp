@@ -51,7 +51,10 @@ bool shapesAndBoundsValid(const Problem& p) {
 /// Copies bounds, recognises simple-bound rows (one non-zero) and row norms.
 /// Returns true when every row is an equality; all_finite is false when a
 /// row norm is not finite (an entry is NaN or infinite, or the norm overflows).
-bool prepareRows(detail::Workspace& ws, const Problem& p, bool& all_finite) {
+/// An equality-only stack for the fast path (fast_equalities) stops after the
+/// bounds: that path reads the levels' A itself and computes the row norms
+/// (and their finiteness) on its own copy.
+bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, bool& all_finite) {
   bool equality_only = true;
   all_finite = true;
   for (int k = 0; k < ws.levels; ++k) {
@@ -69,6 +72,10 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool& all_finite) {
       r.bound_var = -1;
       r.bound_coef = 0;
     }
+  }
+  if (equality_only && fast_equalities) return true;
+  for (int k = 0; k < ws.levels; ++k) {
+    const Level& L = p.levels[k];
     // Row-major copy, then one contiguous pass per row: non-zeros and norm.
     if (L.rows() > 0) ws.A.middleRows(ws.level_offset[k], L.rows()) = L.A;
     for (int i = 0; i < L.rows(); ++i) {
@@ -144,14 +151,21 @@ const Result& HcodSolver::solve(const Problem& problem) {
   ws_->problem = &problem;
   ws_->t_decomposition = 0;
   ws_->t_warm = 0;
-  bool all_finite = true;
-  const bool equality_only = prepareRows(*ws_, problem, all_finite);
-  if (!all_finite)
+  // A row norm that is not finite: validate() names the entry; entries so
+  // large that only the norm overflows are refused as such.
+  auto refuseNonFinite = [&]() -> const Result& {
     if (auto error = validate(problem)) return refuse(*error);
+    return refuse(ValidationError{-1, -1, "A", "a row's norm overflows (entries beyond 1e154)"});
+  };
+  bool all_finite = true;
+  const bool equality_only = prepareRows(*ws_, problem, options_.damping == 0.0, all_finite);
+  if (!all_finite) return refuseNonFinite();
 
   Status status;
-  if (equality_only && options_.damping == 0.0) {
+  const bool equality_fast = equality_only && options_.damping == 0.0;
+  if (equality_fast) {
     status = detail::solveEqualityOnly(*ws_, options_);
+    if (status == Status::InvalidInput) return refuseNonFinite();
     ws_->iterations = 0;
     if (options_.compute_multipliers)
       for (int k = 0; k < ws_->levels; ++k) detail::equalityMultipliers(*ws_, k, res.lambda[k]);
@@ -175,7 +189,8 @@ const Result& HcodSolver::solve(const Problem& problem) {
     if (status == Status::Optimal && options_.time_warm_start) rememberActiveSets(*ws_);
     else if (status != Status::Optimal) reset();
   }
-  computeSlacks(problem, res.u, res.w);
+  if (equality_fast) detail::equalitySlacks(*ws_, res.w);
+  else computeSlacks(problem, res.u, res.w);
   fillActiveSets(*ws_, res);
   const double total_us = std::chrono::duration<double, std::micro>(Clock::now() - t_start).count();
   res.timings.total_us = total_us;

@@ -1,34 +1,285 @@
 // Equality-only stacks: the fast recursion of paper Sec. VI, eq. (30)-(31),
 //   u_k = u_{k-1} + Z_{k-1} Y_k L_k^{-1} V_k^T (e_k - J_k u_{k-1}),
 // computed on the stacked rows. Y is never formed: the Householder reflections
-// of level k are applied, as one compact-WY block (two matrix products), to the
-// rows of the levels below, which gives J_{k+1} Z_k directly; u is recovered at
-// the end by applying the reflections to y (O(n r)).
+// of level k are applied, as one compact-WY block, to the rows of the levels
+// below, which gives J_{k+1} Z_k directly; u is recovered at the end by
+// applying the reflections to y (O(n r)).
+//
+// The problems are small (n ~ 30-100, a few rows per level): the products are
+// hand-written on packets of 8 doubles instead of going through Eigen's GEMM,
+// whose packing and dispatch cost more than the flops at these sizes. The
+// stacked rows are stored column-major so that the bulk of the work, the WY
+// block applied to the rows below, runs on packets of 8 rows with no
+// horizontal sums; the buffers are padded (Workspace::eq_ldr, eq_ld) so that
+// every packet lies inside them.
 #include "equality_fast_path.hpp"
 
-#include "block_reflector.hpp"
-#include "plane_rotation.hpp"
-
-#include <Eigen/Householder>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hqp::detail {
+
+namespace {
+
+constexpr int kLanes = kEqLanes;
+using Packet = Eigen::Matrix<double, kLanes, 1>;
+using PacketMap = Eigen::Map<Packet>;
+using ConstPacketMap = Eigen::Map<const Packet>;
+
+inline int packets(int len) { return (len + kLanes - 1) / kLanes; }
+
+/// laneMask(v): v ones, then zeros.
+constexpr double kMaskTable[2 * kLanes] = {1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0};
+inline Packet laneMask(int valid) { return ConstPacketMap(kMaskTable + kLanes - valid); }
+
+// --- contiguous vectors (columns of V, rows of S): packets along the vector ---
+
+/// d[q] = x . V_q for C columns of V (stride ldv), over np packets: x is read once.
+template <int C>
+inline void dotColumns(const double* x, const double* V, int ldv, int np, double* d) {
+  Packet acc[C];
+  for (int q = 0; q < C; ++q) acc[q].setZero();
+  for (int p = 0; p < np; ++p) {
+    const Packet xp = ConstPacketMap(x + kLanes * p);
+    for (int q = 0; q < C; ++q) acc[q] += xp.cwiseProduct(ConstPacketMap(V + q * ldv + kLanes * p));
+  }
+  for (int q = 0; q < C; ++q) d[q] = acc[q].sum();
+}
+
+/// d[0:r) = x^T V[:, 0:r), four columns per pass over x.
+inline void dotAll(const double* x, const double* V, int ldv, int np, int r, double* d) {
+  int q = 0;
+  for (; q + 4 <= r; q += 4) dotColumns<4>(x, V + q * ldv, ldv, np, d + q);
+  switch (r - q) {
+    case 3: dotColumns<3>(x, V + q * ldv, ldv, np, d + q); break;
+    case 2: dotColumns<2>(x, V + q * ldv, ldv, np, d + q); break;
+    case 1: dotColumns<1>(x, V + q * ldv, ldv, np, d + q); break;
+    default: break;
+  }
+}
+
+/// x -= sum_q w[q] V_q for C columns of V, over np packets: x is read and written once.
+template <int C>
+inline void subtractColumns(double* x, const double* V, int ldv, int np, const double* w) {
+  for (int p = 0; p < np; ++p) {
+    Packet xp = ConstPacketMap(x + kLanes * p);
+    for (int q = 0; q < C; ++q) xp -= w[q] * ConstPacketMap(V + q * ldv + kLanes * p);
+    PacketMap(x + kLanes * p) = xp;
+  }
+}
+
+/// x -= V[:, 0:r) w, four columns per pass over x.
+inline void subtractAll(double* x, const double* V, int ldv, int np, int r, const double* w) {
+  int q = 0;
+  for (; q + 4 <= r; q += 4) subtractColumns<4>(x, V + q * ldv, ldv, np, w + q);
+  switch (r - q) {
+    case 3: subtractColumns<3>(x, V + q * ldv, ldv, np, w + q); break;
+    case 2: subtractColumns<2>(x, V + q * ldv, ldv, np, w + q); break;
+    case 1: subtractColumns<1>(x, V + q * ldv, ldv, np, w + q); break;
+    default: break;
+  }
+}
+
+// --- packets of 8 rows of the column-major stacked rows (column stride ldx) ---
+
+/// For P consecutive packets of rows (P = 2 shares each load of V between two):
+/// XV(q, p) = sum_{c in [c_first, len)} X_p[:, c] V[c, q] for C columns of V,
+/// stored at XV + kLanes (q P + p).
+template <int P, int C>
+inline void rowsTimesV(const double* X, int ldx, const double* V, int ldv, int c_first, int len, double* XV) {
+  Packet acc[P][C];
+  for (int p = 0; p < P; ++p)
+    for (int q = 0; q < C; ++q) acc[p][q].setZero();
+  for (int c = c_first; c < len; ++c) {
+    Packet x[P];
+    for (int p = 0; p < P; ++p) x[p] = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+    for (int q = 0; q < C; ++q) {
+      const double vq = V[c + q * ldv];
+      for (int p = 0; p < P; ++p) acc[p][q] += vq * x[p];
+    }
+  }
+  for (int p = 0; p < P; ++p)
+    for (int q = 0; q < C; ++q) PacketMap(XV + kLanes * (q * P + p)) = acc[p][q];
+}
+
+/// X_p[:, c] -= sum_q W(q, p) V[c, q] for C columns of V, c in [c_first, len).
+template <int P, int C>
+inline void rowsMinusWVt(double* X, int ldx, const double* V, int ldv, int c_first, int len, const double* W) {
+  Packet w[P][C];
+  for (int p = 0; p < P; ++p)
+    for (int q = 0; q < C; ++q) w[p][q] = ConstPacketMap(W + kLanes * (q * P + p));
+  for (int c = c_first; c < len; ++c)
+    for (int p = 0; p < P; ++p) {
+      PacketMap x(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+      Packet t = x;
+      for (int q = 0; q < C; ++q) t -= V[c + q * ldv] * w[p][q];
+      x = t;
+    }
+}
+
+/// The reflections of one level in compact WY form, H_0 H_1 ... H_{r-1} = I - V T V^T
+/// (LAPACK larft, forward), V unit lower trapezoidal. T is upper triangular, by
+/// columns, zero below the diagonal (T v is a sum of packet columns).
+struct LevelReflector {
+  const double* V;  ///< V(0, 0): the level's first column at its first free row (stride ld)
+  const double* T;  ///< T(0, 0), column stride ld
+  int ld;
+  int nf;           ///< free columns of the level (rows of V)
+};
+
+/// X <- X H_0 ... H_{r-1} = X - ((X V) T) V^T for P packets of 8 rows (X: their
+/// first free column). Reflection q is zero above its row q, so chunk j0 of the
+/// products starts at column j0. Scratch XV and W: kLanes r P each.
+template <int P>
+inline void applyToRowPackets(const LevelReflector& H, int r, double* X, int ldx, double* XV, double* W) {
+  constexpr int kChunk = 8;  // reflections whose X V stays in registers
+  for (int j0 = 0; j0 < r; j0 += kChunk) {
+    const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
+    double* out = XV + kLanes * P * j0;
+    switch (std::min(kChunk, r - j0)) {
+      case 8: rowsTimesV<P, 8>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 7: rowsTimesV<P, 7>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 6: rowsTimesV<P, 6>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 5: rowsTimesV<P, 5>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 4: rowsTimesV<P, 4>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 3: rowsTimesV<P, 3>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      case 2: rowsTimesV<P, 2>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+      default: rowsTimesV<P, 1>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
+    }
+  }
+  // W(j, p) = sum_{q <= j} XV(q, p) T(q, j)
+  for (int j = 0; j < r; ++j) {
+    const double* Tj = H.T + static_cast<std::ptrdiff_t>(j) * H.ld;
+    for (int p = 0; p < P; ++p) {
+      Packet s = Tj[0] * ConstPacketMap(XV + kLanes * p);
+      for (int q = 1; q <= j; ++q) s += Tj[q] * ConstPacketMap(XV + kLanes * (q * P + p));
+      PacketMap(W + kLanes * (j * P + p)) = s;
+    }
+  }
+  for (int j0 = 0; j0 < r; j0 += kChunk) {
+    const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
+    const double* in = W + kLanes * P * j0;
+    switch (std::min(kChunk, r - j0)) {
+      case 8: rowsMinusWVt<P, 8>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 7: rowsMinusWVt<P, 7>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 6: rowsMinusWVt<P, 6>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 5: rowsMinusWVt<P, 5>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 4: rowsMinusWVt<P, 4>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 3: rowsMinusWVt<P, 3>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      case 2: rowsMinusWVt<P, 2>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+      default: rowsMinusWVt<P, 1>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
+    }
+  }
+}
+
+/// Rows [0, count) of X (column stride ldx) <- X (I - tau v v^T), v supported on
+/// [c_first, len); rn[0, count) receives the rows' squared norms over (c_first, len),
+/// the rank test of the next row. The lanes past count in the last packet are
+/// read and written back unchanged (their update is masked to zero). This is the
+/// sequential part of the level (each row waits for the previous reflection), so
+/// the sums run in four chains.
+inline void reflectRows(double* X, int ldx, int count, const double* v, int c_first, int len, double tau,
+                        double* rn) {
+  auto col = [&](double* Xp, int c) { return PacketMap(Xp + static_cast<std::ptrdiff_t>(c) * ldx); };
+  for (int p = 0; p < packets(count); ++p) {
+    double* Xp = X + kLanes * p;
+    Packet d[4] = {Packet::Zero(), Packet::Zero(), Packet::Zero(), Packet::Zero()};
+    int c = c_first;
+    for (; c + 3 < len; c += 4)
+      for (int t = 0; t < 4; ++t) d[t] += v[c + t] * col(Xp, c + t);
+    for (; c < len; ++c) d[0] += v[c] * col(Xp, c);
+    Packet dt = tau * ((d[0] + d[1]) + (d[2] + d[3]));
+    if (count - kLanes * p < kLanes) dt = dt.cwiseProduct(laneMask(count - kLanes * p));
+    col(Xp, c_first) -= v[c_first] * dt;
+    Packet s[4] = {Packet::Zero(), Packet::Zero(), Packet::Zero(), Packet::Zero()};
+    c = c_first + 1;
+    for (; c + 3 < len; c += 4)
+      for (int t = 0; t < 4; ++t) {
+        auto x = col(Xp, c + t);
+        const Packet xn = x - v[c + t] * dt;
+        x = xn;
+        s[t] += xn.cwiseProduct(xn);
+      }
+    for (; c < len; ++c) {
+      auto x = col(Xp, c);
+      const Packet xn = x - v[c] * dt;
+      x = xn;
+      s[0] += xn.cwiseProduct(xn);
+    }
+    PacketMap(rn + kLanes * p) = (s[0] + s[1]) + (s[2] + s[3]);
+  }
+}
+
+/// rn[0, count) = squared norms of rows [0, count) of X over columns [0, len).
+inline void rowSquaredNorms(const double* X, int ldx, int count, int len, double* rn) {
+  for (int p = 0; p < packets(count); ++p) {
+    Packet s0 = Packet::Zero(), s1 = Packet::Zero();
+    int c = 0;
+    for (; c + 1 < len; c += 2) {
+      const Packet xa = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+      const Packet xb = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c + 1) * ldx);
+      s0 += xa.cwiseProduct(xa);
+      s1 += xb.cwiseProduct(xb);
+    }
+    if (c < len) {
+      const Packet xa = ConstPacketMap(X + kLanes * p + static_cast<std::ptrdiff_t>(c) * ldx);
+      s0 += xa.cwiseProduct(xa);
+    }
+    PacketMap(rn + kLanes * p) = s0 + s1;
+  }
+}
+
+}  // namespace
+
 Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   const Problem& p = *ws.problem;
   const int n = ws.n;
+  const int ld = ws.eq_ld;
+  const int ldr = ws.eq_ldr;
   const int total = ws.level_offset[ws.levels];
   const double threshold = options.rank_threshold;
-  auto M = ws.eq_M.topRows(total);
-  auto& V = ws.eq_V;
-  V.setZero();
+  double* const M = ws.eq_M.data();  // column-major, stride ldr
+  double* const V = ws.eq_V.data();  // column j: reflection of coordinate j (stride ld)
+  double* const T = ws.eq_T.data();  // column-major, stride ld
+  double* const y = ws.eq_y.data();
+  double* const b = ws.eq_b.data();
+  double* const f = ws.eq_f.data();
+  auto& S = ws.eq_S;
   for (int k = 0; k < ws.levels; ++k) {
-    const Level& L = p.levels[k];
-    if (L.rows() == 0) continue;
-    M.middleRows(ws.level_offset[k], L.rows()) = ws.A.middleRows(ws.level_offset[k], L.rows());
-    ws.eq_b.segment(ws.level_offset[k], L.rows()) = L.lb;
+    const int m = ws.level_rows[k];
+    if (m == 0) continue;
+    // By packets (Eigen's block assignment pays its alignment logic per column of
+    // a few rows). A column's last packet may run into the next columns of A and
+    // into the next rows of M: those are the next level's (copied after) or the
+    // padding (zeroed after); near the end of A the copy is scalar.
+    const double* A = p.levels[k].A.data();
+    const double* A_end = A + static_cast<std::ptrdiff_t>(m) * n;
+    double* dst = M + ws.level_offset[k];
+    for (int c = 0; c < n; ++c) {
+      const double* src = A + static_cast<std::ptrdiff_t>(c) * m;
+      double* out = dst + static_cast<std::ptrdiff_t>(c) * ldr;
+      int i = 0;
+      for (; i + kLanes <= m; i += kLanes) PacketMap(out + i) = ConstPacketMap(src + i);
+      if (i < m && src + i + kLanes <= A_end) PacketMap(out + i) = ConstPacketMap(src + i);
+      else
+        for (; i < m; ++i) out[i] = src[i];
+    }
+    for (int i = 0; i < m; ++i) b[ws.level_offset[k] + i] = p.levels[k].lb[i];
   }
-  ws.eq_y.setZero();
+  // The padding rows (and the copy's overrun into them) are never cleared: every
+  // kernel on packets of rows works lane by lane, so a padding lane only ever
+  // meets itself, and its results are not read.
+  // Row norms for the rank test (prepareRows leaves them to this path).
+  rowSquaredNorms(M, ldr, total, n, f);
+  bool finite = true;
+  for (int g = 0; g < total; ++g) {
+    finite = finite && std::isfinite(f[g]);
+    ws.rows[g].norm = std::sqrt(f[g]);
+  }
+  if (!finite) return Status::InvalidInput;  // the caller names the entry (validate())
+  auto at = [&](int g, int c) -> double& { return M[g + static_cast<std::ptrdiff_t>(c) * ldr]; };
+
   int c0 = 0;  // columns (coordinates) fixed by the levels above
   for (int k = 0; k < ws.levels; ++k) {
     const int o = ws.level_offset[k];
@@ -43,90 +294,214 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     B.r = 0;
     if (m == 0) continue;
     const int nf = n - c0;
-    auto R = M.block(o, c0, m, nf);
-    // Row-wise reduction of the level (eq. 19), rank decided row by row.
+    double* const Mc0 = M + static_cast<std::ptrdiff_t>(c0) * ldr;  // column c0
+    // Row-wise reduction of the level (eq. 19), rank decided row by row: each
+    // reflection is applied at once to the level's next rows.
     int r = 0;
     ws.nrows.clear();
+    double* const T_k = T + static_cast<std::ptrdiff_t>(c0) * ld + c0;  // the level's T
+    double* const rn = ws.eq_rn.data();  // rn[i]: squared norm of row i beyond the current pivot
+    if (nf > 0) rowSquaredNorms(Mc0 + o, ldr, m, nf, rn);
+    const int tp = packets(std::min(m, nf));  // packets of the level's T columns
     for (int i = 0; i < m; ++i) {
-      const double rho = r < nf ? R.row(i).segment(r, nf - r).norm() : 0.0;
-      if (r < nf && rho > threshold * std::max(1.0, ws.rows[o + i].norm)) {
-        const int len = nf - r;
-        double tau = 0, beta = 0;
-        auto essential = V.col(c0 + r).segment(c0 + r + 1, len - 1);
-        R.row(i).segment(r, len).makeHouseholder(essential, tau, beta);
-        V(c0 + r, c0 + r) = 1.0;
+      const int g = o + i;
+      if (r >= nf) {
+        ws.nrows.push_back(i);
+        continue;
+      }
+      const double rho = std::sqrt(rn[i]);
+      if (rho > threshold * std::max(1.0, ws.rows[g].norm)) {
+        // Reflection H_r mapping the row's x[r:] to beta e_0 (x H_r = [.., beta, 0 ...]).
+        const double alpha = at(g, c0 + r);
+        const double beta = alpha >= 0 ? -rho : rho;
+        const double tau = (beta - alpha) / beta;
+        // v: zero above r (whole packets, then overwritten from r on; the rows they
+        // reach past nf are the zero padding), 1 at r. The row's own entries beyond
+        // r are left as they are: only its columns < r + 1 are read again (the copy
+        // into S writes the zeros of L).
+        double* v = V + static_cast<std::ptrdiff_t>(c0 + r) * ld + c0;  // column c0 + r from row c0
+        for (int pk = 0; pk < packets(r); ++pk) PacketMap(v + kLanes * pk).setZero();
+        v[r] = 1.0;
+        const double scale = 1.0 / (alpha - beta);
+        for (int j = r + 1; j < nf; ++j) v[j] = at(g, c0 + j) * scale;
+        at(g, c0 + r) = beta;
         ws.eq_tau[c0 + r] = tau;
-        if (i + 1 < m)
-          R.block(i + 1, r, m - i - 1, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
-        R(i, r) = beta;
-        R.row(i).segment(r + 1, len - 1).setZero();
+        // T(0:r, r) = -tau T(0:r, 0:r) V(:, 0:r)^T v_r (larft), a sum of T's
+        // columns. The columns are zero below their diagonal up to the level's last
+        // packet (tp), so that the packets' extra lanes get 0.
+        double* Tr = T_k + static_cast<std::ptrdiff_t>(r) * ld;
+        for (int pk = r / kLanes; pk < tp; ++pk) PacketMap(Tr + kLanes * pk).setZero();
+        if (r > 0) {
+          double* d = ws.eq_d.data();
+          dotAll(v, V + static_cast<std::ptrdiff_t>(c0) * ld + c0, ld, packets(nf), r, d);
+          for (int pk = 0; pk < packets(r); ++pk) {
+            Packet t = Packet::Zero();
+            for (int j = kLanes * pk; j < r; ++j) t += d[j] * ConstPacketMap(T_k + static_cast<std::ptrdiff_t>(j) * ld + kLanes * pk);
+            PacketMap(Tr + kLanes * pk) = -tau * t;
+          }
+        }
+        Tr[r] = tau;
+        if (i + 1 < m) reflectRows(Mc0 + g + 1, ldr, m - i - 1, v, r, nf, tau, rn + i + 1);
         ws.lrow_of[r] = i;
         ++r;
       } else {
-        if (r < nf) R.row(i).segment(r, nf - r).setZero();
+        for (int c = r; c < nf; ++c) at(g, c0 + c) = 0.0;
         ws.nrows.push_back(i);
       }
     }
     B.r = r;
     // Levels below see this level's reflections as one block: J Z_k = J Z_{k-1} (I - V T V^T).
-    const int below = total - o - m;
-    if (r > 0 && below > 0) {
-      auto Vk = V.block(c0, c0, nf, r);
-      auto T = ws.eq_T.topLeftCorner(r, r);
-      blockReflectorFactor(Vk, ws.eq_tau.data() + c0, r, T);
-      applyBlockReflectorOnTheRight(M.block(o + m, c0, below, nf), Vk, T, ws.eq_W1.topLeftCorner(below, r));
+    // When the level takes the last free columns, the rows below have nothing left to
+    // decide (their multipliers read A, not M) and are not transformed.
+    if (r > 0 && c0 + r < n) {
+      const LevelReflector H{V + static_cast<std::ptrdiff_t>(c0) * ld + c0, T_k, ld, nf};
+      const int first = o + m;
+      const int np = packets(total - first);
+      double* const XV = ws.eq_XV.data();
+      double* const W = XV + 2 * kLanes * r;
+      int pk = 0;
+      for (; pk + 2 <= np; pk += 2) applyToRowPackets<2>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
+      if (pk < np) applyToRowPackets<1>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
     }
-    // W of the level: fold dependent rows into the L rows (over their whole
-    // length, the target included), so that they end as the level's residual.
-    auto W = B.W.topLeftCorner(m, m);
-    W.setZero();
-    for (int q = 0; q < r; ++q) W(ws.lrow_of[q], q) = 1.0;
-    for (int q = 0; q < static_cast<int>(ws.nrows.size()); ++q) W(ws.nrows[q], r + q) = 1.0;
-    for (int q = 0; q < static_cast<int>(ws.nrows.size()); ++q) {
-      const int xi = ws.nrows[q];
+    // Targets of the level in its coordinates: e_k - M_k y_{<k} (eq. 31), in place in b.
+    for (int pk = 0; pk < packets(m) && c0 > 0; ++pk) {
+      Packet s0 = ConstPacketMap(b + o + kLanes * pk), s1 = Packet::Zero();
+      int c = 0;
+      for (; c + 1 < c0; c += 2) {
+        s0 -= y[c] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c) * ldr);
+        s1 -= y[c + 1] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c + 1) * ldr);
+      }
+      if (c < c0) s0 -= y[c] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c) * ldr);
+      s0 += s1;
+      const int valid = std::min(kLanes, m - kLanes * pk);
+      for (int l = 0; l < valid; ++l) b[o + kLanes * pk + l] = s0[l];
+    }
+    // W order (L rows, then N rows): the level's own columns and targets, by rows.
+    const int nN = static_cast<int>(ws.nrows.size());
+    int* const order = ws.eq_lrow.data() + o;
+    for (int q = 0; q < r; ++q) order[q] = ws.lrow_of[q];
+    for (int q = 0; q < nN; ++q) order[r + q] = ws.nrows[q];
+    // Zero first (whole packets), then the entries: L row q has q + 1 (lower
+    // triangular), an N row r (it is zero from its rank test on).
+    for (int q = 0; q < m; ++q) {
+      double* sq = S.row(o + q).data();
+      const int g = o + order[q];
+      for (int pk = 0; pk < packets(r); ++pk) PacketMap(sq + kLanes * pk).setZero();
+      const int len = q < r ? q + 1 : r;
+      for (int c = 0; c < len; ++c) sq[c] = at(g, c0 + c);
+      f[o + q] = b[g];
+    }
+    // Fold the N rows into the L rows from the left (the level's least squares needs
+    // an orthogonal left side): for pp = r-1 .. 0, one reflection over L row pp and
+    // every N row zeroes the N rows' column pp. L stays lower triangular because the
+    // N rows are already zero beyond pp. The reflections (v in eq_F's column c0 + pp,
+    // rows o ..) are what W of eq. (19) holds; the multipliers apply them.
+    if (r > 0 && nN > 0) {
+      double* const N0 = S.row(o + r).data();
       for (int pp = r - 1; pp >= 0; --pp) {
-        const int li = ws.lrow_of[pp];
-        const double b = M(o + xi, c0 + pp);
-        if (b == 0.0) continue;
-        const double a = M(o + li, c0 + pp);
-        const double rho = planeNorm(a, b);
-        const double c = a / rho, s = b / rho;
-        const int len = c0 + pp + 1;
-        for (int j = 0; j < len; ++j) {
-          const double x = M(o + li, j), y = M(o + xi, j);
-          M(o + li, j) = c * x + s * y;
-          M(o + xi, j) = -s * x + c * y;
+        double* lr = S.row(o + pp).data();
+        double* fv = ws.eq_F.col(c0 + pp).data() + o;
+        const double a = lr[pp];
+        double sigma = 0;
+        for (int q = 0; q < nN; ++q) sigma += N0[q * ld + pp] * N0[q * ld + pp];
+        if (sigma <= std::numeric_limits<double>::min()) {
+          ws.eq_ftau[c0 + pp] = 0.0;
+          std::fill(fv, fv + nN, 0.0);
+          continue;
         }
-        const double x = ws.eq_b[o + li], y = ws.eq_b[o + xi];
-        ws.eq_b[o + li] = c * x + s * y;
-        ws.eq_b[o + xi] = -s * x + c * y;
-        for (int j = 0; j < m; ++j) {
-          const double wx = W(j, pp), wy = W(j, r + q);
-          W(j, pp) = c * wx + s * wy;
-          W(j, r + q) = -s * wx + c * wy;
+        const double rho = std::sqrt(a * a + sigma);
+        const double beta = a >= 0 ? -rho : rho;
+        const double tau = (beta - a) / beta;
+        const double scale = 1.0 / (a - beta);
+        for (int q = 0; q < nN; ++q) fv[q] = N0[q * ld + pp] * scale;
+        ws.eq_ftau[c0 + pp] = tau;
+        // Columns 0..pp of the rows (whole packets: the entries beyond pp are zero in
+        // every row involved and stay so): s = lr + sum_q v_q N_q, then rows -= tau v s.
+        for (int pk = 0; pk < packets(pp + 1); ++pk) {
+          Packet s = ConstPacketMap(lr + kLanes * pk);
+          for (int q = 0; q < nN; ++q) s += fv[q] * ConstPacketMap(N0 + q * ld + kLanes * pk);
+          s *= tau;
+          PacketMap(lr + kLanes * pk) -= s;
+          for (int q = 0; q < nN; ++q) PacketMap(N0 + q * ld + kLanes * pk) -= fv[q] * s;
         }
+        double sf = f[o + pp];
+        for (int q = 0; q < nN; ++q) sf += fv[q] * f[o + r + q];
+        sf *= tau;
+        f[o + pp] -= sf;
+        for (int q = 0; q < nN; ++q) f[o + r + q] -= fv[q] * sf;
+        lr[pp] = beta;
+        for (int q = 0; q < nN; ++q) N0[q * ld + pp] = 0.0;
       }
     }
-    // Forward substitution on the L rows: y_k = L_k^{-1} (V_k^T e_k - M_k y_{<k}), eq. (31).
+    // Forward substitution on the L rows: y_k = L_k^{-1} f_k, eq. (31). The
+    // reciprocals first: a division would sit on the chain from y_p to y_{p+1}.
+    double* const inv = ws.eq_d.data();
+    for (int pp = 0; pp < r; ++pp) inv[pp] = 1.0 / S(o + pp, pp);
     for (int pp = 0; pp < r; ++pp) {
-      const int row = o + ws.lrow_of[pp];
-      const int len = c0 + pp;
-      const double s = M.row(row).head(len).dot(ws.eq_y.head(len));
-      ws.eq_y[len] = (ws.eq_b[row] - s) / M(row, len);
-      ws.eq_lrow[o + pp] = ws.lrow_of[pp];
+      const double* lr = S.row(o + pp).data();
+      double s = f[o + pp];
+      for (int q = 0; q < pp; ++q) s -= lr[q] * y[c0 + q];
+      y[c0 + pp] = s * inv[pp];
     }
     c0 += r;
   }
   ws.eq_rank = c0;
   // u = Y y, Y = H_0 H_1 ... H_{c0-1}: the coordinates beyond c0 stay 0 (minimum norm).
-  ws.u = ws.eq_y;
-  for (int pp = c0 - 1; pp >= 0; --pp) {
-    auto v = V.col(pp).tail(n - pp);
-    auto x = ws.u.tail(n - pp);
-    const double d = v.dot(x);
-    x.noalias() -= (ws.eq_tau[pp] * d) * v;
+  // Level by level, last first: y[c0:] -= V_k T_k V_k^T y[c0:].
+  std::fill(y + c0, y + ld, 0.0);
+  for (int k = ws.levels - 1; k >= 0; --k) {
+    const Block& B = ws.blocks[2 * k + 1];
+    const int r = B.r, ck = B.c0;
+    if (r == 0) continue;
+    const double* Vk = V + static_cast<std::ptrdiff_t>(ck) * ld + ck;
+    const double* Tk = T + static_cast<std::ptrdiff_t>(ck) * ld + ck;
+    const int np = packets(n - ck);
+    double* d = ws.eq_d.data();
+    double* w = ws.eq_w.data();
+    dotAll(y + ck, Vk, ld, np, r, d);
+    for (int pk = 0; pk < packets(r); ++pk) {  // w = T d
+      Packet t = Packet::Zero();
+      for (int j = kLanes * pk; j < r; ++j) t += d[j] * ConstPacketMap(Tk + static_cast<std::ptrdiff_t>(j) * ld + kLanes * pk);
+      PacketMap(w + kLanes * pk) = t;
+    }
+    subtractAll(y + ck, Vk, ld, np, r, w);
   }
+  ws.u = ws.eq_y.head(n);
   return Status::Optimal;
+}
+
+void equalitySlacks(Workspace& ws, std::vector<Eigen::VectorXd>& w) {
+  // w_k = A_k u - e_k (an equality's slack, computeSlacks' clamp is the identity
+  // here), by packets of rows of the column-major A_k, accumulated in eq_b (free
+  // after the solve; its kLanes spare entries take the last packet's overrun).
+  const Problem& p = *ws.problem;
+  const int n = ws.n;
+  double* const acc = ws.eq_b.data();
+  const double* u = ws.u.data();
+  w.resize(ws.levels);
+  for (int k = 0; k < ws.levels; ++k) {
+    const int m = ws.level_rows[k];
+    w[k].resize(m);
+    if (m == 0) continue;
+    const double* A = p.levels[k].A.data();
+    const double* A_end = A + static_cast<std::ptrdiff_t>(m) * n;
+    for (int pk = 0; pk < packets(m); ++pk) {
+      Packet s0 = Packet::Zero(), s1 = Packet::Zero();  // two chains
+      const double* a = A + kLanes * pk;
+      int c = 0;
+      // Whole packets while they stay inside A (the overrun lanes read the next column).
+      for (; c + 1 < n && a + static_cast<std::ptrdiff_t>(c + 1) * m + kLanes <= A_end; c += 2) {
+        s0 += u[c] * ConstPacketMap(a + static_cast<std::ptrdiff_t>(c) * m);
+        s1 += u[c + 1] * ConstPacketMap(a + static_cast<std::ptrdiff_t>(c + 1) * m);
+      }
+      s0 += s1;
+      PacketMap(acc + kLanes * pk) = s0;
+      const int valid = std::min(kLanes, m - kLanes * pk);
+      for (; c < n; ++c)
+        for (int l = 0; l < valid; ++l) acc[kLanes * pk + l] += u[c] * a[static_cast<std::ptrdiff_t>(c) * m + l];
+    }
+    for (int i = 0; i < m; ++i) w[k][i] = acc[i] - p.levels[k].lb[i];
+  }
 }
 
 void equalityMultipliers(Workspace& ws, int k, Eigen::Ref<Eigen::VectorXd> lambda) {
@@ -137,34 +512,49 @@ void equalityMultipliers(Workspace& ws, int k, Eigen::Ref<Eigen::VectorXd> lambd
   lambda.setZero();
   const int o = ws.level_offset[k];
   const Level& Lk = p.levels[k];
-  ws.g.setZero();
-  for (int i = 0; i < Lk.rows(); ++i) {
-    const double w = ws.rowDot(o + i, ws.u) - Lk.lb[i];
-    lambda[o + i] = w;
-    ws.addRowTo(o + i, -w, ws.g);
-  }
+  // The levels' A directly: on this path prepareRows makes no row-major copy.
+  auto wk = lambda.segment(o, Lk.rows());
+  wk.noalias() = Lk.A * ws.u;
+  wk -= Lk.lb;
+  ws.g.noalias() = Lk.A.transpose() * wk;
+  ws.g = -ws.g;
   // g_y = Y^T g = H_{r-1} ... H_0 g
   for (int pp = 0; pp < ws.eq_rank; ++pp) {
-    auto v = ws.eq_V.col(pp).tail(n - pp);
+    auto v = ws.eq_V.col(pp).segment(pp, n - pp);
     auto x = ws.g.tail(n - pp);
     const double d = v.dot(x);
     x.noalias() -= (ws.eq_tau[pp] * d) * v;
   }
   const auto& M = ws.eq_M;
+  const auto& S = ws.eq_S;
   for (int j = k - 1; j >= 0; --j) {
     const Block& B = ws.blocks[2 * j + 1];
     const int r = B.r, c0 = B.c0, oj = ws.level_offset[j], m = ws.level_rows[j];
     if (m == 0) continue;
-    auto mu = ws.yseg.head(r);
+    const int* order = ws.eq_lrow.data() + oj;  // L rows, then N rows
+    // mu = L_j^-T g_j (L_j: the folded rows oj .. oj + r of S).
+    auto z = ws.lam_rows.head(m);
     for (int pp = r - 1; pp >= 0; --pp) {
       double s = ws.g[c0 + pp];
-      for (int q = pp + 1; q < r; ++q) s -= M(oj + ws.eq_lrow[oj + q], c0 + pp) * mu[q];
-      mu[pp] = s / M(oj + ws.eq_lrow[oj + pp], c0 + pp);
+      for (int q = pp + 1; q < r; ++q) s -= S(oj + q, pp) * z[q];
+      z[pp] = s / S(oj + pp, pp);
     }
-    for (int pp = 0; pp < r; ++pp) ws.g.head(c0).noalias() -= mu[pp] * M.row(oj + ws.eq_lrow[oj + pp]).head(c0).transpose();
-    auto lam = ws.lam_rows.head(m);
-    lam.noalias() = B.W.topLeftCorner(m, r) * mu;
-    for (int i = 0; i < m; ++i) lambda[oj + i] = lam[i];
+    // lambda_j = W_j [mu; 0]: the fold's reflections, the last applied first undone ...
+    const int nN = m - r;
+    z.tail(nN).setZero();
+    if (nN > 0)
+      for (int pp = 0; pp < r; ++pp) {
+        const double tau = ws.eq_ftau[c0 + pp];
+        if (tau == 0.0) continue;
+        const auto fv = ws.eq_F.col(c0 + pp).segment(oj, nN);
+        const double s = tau * (z[pp] + fv.dot(z.tail(nN)));
+        z[pp] -= s;
+        z.tail(nN) -= s * fv;
+      }
+    // ... then the row order of the level.
+    for (int q = 0; q < m; ++q) lambda[oj + order[q]] = z[q];
+    // g_{<j} -= M_j^T lambda_j: the M part of the level's rows is not touched by the fold.
+    if (c0 > 0) ws.g.head(c0).noalias() -= M.block(oj, 0, m, c0).transpose() * lambda.segment(oj, m);
   }
 }
 
