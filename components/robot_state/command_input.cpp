@@ -36,6 +36,7 @@ void CommandInput::on_data_available(fdds::DataReader* reader) {
     latest_.v = v_;
     latest_.received_ns = now;
     latest_.seq = sample_.seq();
+    latest_.state_seq = sample_.state_seq();
     latest_.hold = sample_.mode() == msg::kHold;
     has_latest_ = true;
   }
@@ -47,6 +48,7 @@ bool CommandInput::latest(AcceptedCommand& out) const {
   out.v = latest_.v;
   out.received_ns = latest_.received_ns;
   out.seq = latest_.seq;
+  out.state_seq = latest_.state_seq;
   out.hold = latest_.hold;
   return true;
 }

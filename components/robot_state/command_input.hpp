@@ -22,6 +22,7 @@ struct AcceptedCommand {
   Eigen::VectorXd v;        // size nv; zero for hold
   int64_t received_ns = 0;  // monotonic_ns() at reception
   uint64_t seq = 0;
+  uint64_t state_seq = 0;   // the state the command answers
   bool hold = false;
 };
 

@@ -78,6 +78,10 @@ LoopStats run_control_loop(const RobotStateConfig& cfg, const StateLayout& layou
       log_change(drive, next, cmd, cfg.command_timeout_ms, seq);  // rare: a change, not a cycle
       drive = next;
     }
+    if (drive == Drive::kTracking) {
+      const uint64_t age = seq > cmd.state_seq ? seq - cmd.state_seq : 0;
+      ++stats.command_age[std::min<uint64_t>(age, stats.command_age.size() - 1)];
+    }
     robot.write(drive == Drive::kTracking ? cmd.v : zero);
     if (!robot.read(state)) {
       log::error("robot '", robot.name(), "' gives no valid state: stopping");

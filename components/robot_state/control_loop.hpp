@@ -3,6 +3,8 @@
 // read the state back and publish it. Logs only on changes of the command status.
 #pragma once
 
+#include <array>
+
 #include <cstdint>
 
 #include "command_input.hpp"
@@ -18,6 +20,9 @@ struct LoopStats {
   uint64_t missed = 0;      // deadlines missed (timed_loop.hpp)
   uint64_t rest_events = 0; // times the robot was brought to rest for lack of commands
   bool robot_fault = false; // RobotInterface::read failed
+  // Age of the applied tracking command in states (this state's seq - the command's
+  // state_seq): [a] counts cycles of age a, the last entry every age >= its index.
+  std::array<uint64_t, 65> command_age{};
 };
 
 LoopStats run_control_loop(const RobotStateConfig& cfg, const StateLayout& layout,

@@ -1,5 +1,7 @@
 // robot_state: the robot's state on the DDS graph. Simulation mode integrates the commanded
 // velocity at a fixed rate; see docs/components.md (flags, config, relay mode for a real robot).
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -131,6 +133,23 @@ int run(int argc, char** argv) {
     log::info("stopped after ", stats.cycles, " cycles: ", stats.missed, " missed cycle(s), ",
               stats.rest_events, " rest event(s), commands accepted ", commands.accepted(),
               ", refused ", commands.rejected());
+    uint64_t tracked = 0;
+    for (uint64_t c : stats.command_age) tracked += c;
+    if (tracked > 0) {
+      // Quantiles of the applied command's age (states since the one it answers).
+      auto quantile = [&](double q) {
+        const uint64_t rank = std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(q * static_cast<double>(tracked))));
+        uint64_t seen = 0;
+        for (size_t a = 0; a < stats.command_age.size(); ++a)
+          if ((seen += stats.command_age[a]) >= rank) return a;
+        return stats.command_age.size() - 1;
+      };
+      size_t max_age = 0;
+      for (size_t a = 0; a < stats.command_age.size(); ++a)
+        if (stats.command_age[a] > 0) max_age = a;
+      log::info("applied command age over ", tracked, " tracking cycles [states, median/p99/max]: ", quantile(0.5),
+                "/", quantile(0.99), "/", max_age, max_age + 1 == stats.command_age.size() ? "+" : "");
+    }
     return stats.robot_fault ? 1 : 0;
   } catch (const std::exception& e) {
     log::error(e.what());

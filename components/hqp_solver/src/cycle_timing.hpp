@@ -17,7 +17,9 @@ namespace hqp::solver_node {
 
 class CycleTiming {
  public:
-  enum Phase { kStateAge, kSelect, kAssemble, kSolve, kCommand, kDiagnostics, kCycle, kCpu, kCount };
+  // kBlockLag is not a time: the states between a used block's state and the cycle's state
+  // (state.seq - block.state_seq), one entry per used external block.
+  enum Phase { kStateAge, kSelect, kAssemble, kSolve, kCommand, kDiagnostics, kCycle, kCpu, kBlockLag, kCount };
 
   CycleTiming() {
     for (auto& h : hist_) h.assign(kBuckets + 1, 0);  // the last bucket: >= kBuckets us
@@ -39,7 +41,7 @@ class CycleTiming {
   std::string summary() const {
     static const char* names[kCount] = {"state age at take", "block select", "assemble (FK + task rows + blocks)",
                                         "HQP solve",         "command publish", "diagnostics publish",
-                                        "cycle wall",        "cycle thread CPU"};
+                                        "cycle wall",        "cycle thread CPU", "used block lag [states]"};
     std::string out;
     char buf[160];
     for (int p = 0; p < kCount; ++p) {

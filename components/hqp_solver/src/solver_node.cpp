@@ -168,6 +168,8 @@ void SolverNode::cycle(const msg::RobotState& state, double received, double sta
   timing_.add(CycleTiming::kDiagnostics, t_end - t_commanded);
   timing_.add(CycleTiming::kCycle, t_end - t_start);
   timing_.add(CycleTiming::kCpu, CycleTiming::threadCpuUs() - cpu_start);
+  for (const controller::ExternalBlock* b : blocks_.input.slots)
+    if (b != nullptr) timing_.add(CycleTiming::kBlockLag, static_cast<double>(state.seq()) - static_cast<double>(b->state_seq));
 }
 
 void SolverNode::publishDiagnostics(const msg::RobotState& state, const controller::BlockTracker::Cycle& blocks,
