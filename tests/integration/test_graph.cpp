@@ -167,8 +167,9 @@ TEST(TalosGraph, LevelsMovedByConfigurationChangeTheHierarchy) {
   ASSERT_EQ(b.level_rows().size(), 6u);
   EXPECT_EQ(a.level_rows()[0], joints);
   EXPECT_EQ(b.level_rows()[3], joints);
-  EXPECT_EQ(a.level_rows()[4], 3u);
-  EXPECT_EQ(b.level_rows()[2], 3u);
+  const uint32_t hand_rows = 3 + 38;  // position + the level's velocity (damping) rows over nv = 38
+  EXPECT_EQ(a.level_rows()[4], hand_rows);
+  EXPECT_EQ(b.level_rows()[2], hand_rows);
   EXPECT_GT(b.level_rows()[4], 0u) << "the hand in the table: collision rows active at level 4";
   // Behaviour: with the dampers above the hand, the hand stops before the table (d >= d_s);
   // below it, the hand task wins and the gripper goes through the clearance.
@@ -340,7 +341,7 @@ TEST(TalosGraph, BadBlocksAreRejectedWithoutDisturbingOtherLevels) {
     EXPECT_EQ(d.level_rows()[1], 12u) << "feet";
     EXPECT_EQ(d.level_rows()[2], 3u) << "com";
     EXPECT_EQ(d.level_rows()[3], 0u) << "the rejected block is left out";
-    EXPECT_EQ(d.level_rows()[5], 3u) << "right hand";
+    EXPECT_EQ(d.level_rows()[5], 3u + 38u) << "right hand: position + velocity (damping) rows";
   }
   // A good block is used (2 rows at its level, nothing rejected).
   {
