@@ -354,6 +354,13 @@ TEST(NoAllocation, WarmStartedSolvesWithLevelWarmStartOff) {
   expectNoAllocation(countAlongTrajectory(humanoidSteps(80, 7), o), "humanoid, level_warm_start off");
 }
 
+TEST(NoAllocation, WarmStartedSolvesWithDamping) {
+  // Damping (off by default) goes through the damped solve of every soft block.
+  SolverOptions o;
+  o.damping = 0.1;
+  expectNoAllocation(countAlongTrajectory(humanoidSteps(80, 11), o), "humanoid, damping 0.1");
+}
+
 TEST(NoAllocation, RepeatedSolveOfTheSameProblem) {
   const std::vector<Problem> steps = humanoidSteps(2, 9);
   std::vector<Problem> same(50, steps[1]);

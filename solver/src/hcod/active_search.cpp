@@ -229,13 +229,15 @@ void ActiveSearch::computeTarget(int from, int last) {
     if (soft && opt_.damping > 0) {
       // min ||L dy - s||^2 + mu^2 ||dy||^2  ->  (L^T L + mu^2 I) dy = L^T s
       // (only L's lower triangle is maintained: use triangular views on both sides)
-      auto Lr = B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
+      // L with its (unmaintained) upper part zeroed, in a preallocated buffer:
+      // a triangular-view product would allocate its dense copy.
+      auto Ld = ws_.hT.topLeftCorner(r, r);
+      Ld = B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
       auto M = ws_.damp.topLeftCorner(r, r);
-      M.setZero();
-      M.noalias() += Lr.transpose() * B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>().toDenseMatrix();
+      M.noalias() = Ld.transpose() * Ld;
       M.diagonal().array() += opt_.damping * opt_.damping;
       auto rhs = ws_.yseg.head(r);
-      rhs.noalias() = Lr.transpose() * s;
+      rhs.noalias() = Ld.transpose() * s;
       Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(M);
       llt.solveInPlace(rhs);
       s = rhs;
