@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace hqp::detail {
 
@@ -128,6 +129,22 @@ struct LevelReflector {
   int nf;           ///< free columns of the level (rows of V)
 };
 
+/// Calls f(std::integral_constant<int, w>) for a chunk width w in 1..8: the
+/// kernels take the width as a template argument (their accumulators in registers).
+template <typename F>
+inline void withWidth(int w, F&& f) {
+  switch (w) {
+    case 8: f(std::integral_constant<int, 8>{}); break;
+    case 7: f(std::integral_constant<int, 7>{}); break;
+    case 6: f(std::integral_constant<int, 6>{}); break;
+    case 5: f(std::integral_constant<int, 5>{}); break;
+    case 4: f(std::integral_constant<int, 4>{}); break;
+    case 3: f(std::integral_constant<int, 3>{}); break;
+    case 2: f(std::integral_constant<int, 2>{}); break;
+    default: f(std::integral_constant<int, 1>{}); break;
+  }
+}
+
 /// X <- X H_0 ... H_{r-1} = X - ((X V) T) V^T for P packets of 8 rows (X: their
 /// first free column). Reflection q is zero above its row q, so chunk j0 of the
 /// products starts at column j0. Scratch XV and W: kLanes r P each.
@@ -137,16 +154,9 @@ inline void applyToRowPackets(const LevelReflector& H, int r, double* X, int ldx
   for (int j0 = 0; j0 < r; j0 += kChunk) {
     const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
     double* out = XV + kLanes * P * j0;
-    switch (std::min(kChunk, r - j0)) {
-      case 8: rowsTimesV<P, 8>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 7: rowsTimesV<P, 7>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 6: rowsTimesV<P, 6>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 5: rowsTimesV<P, 5>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 4: rowsTimesV<P, 4>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 3: rowsTimesV<P, 3>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      case 2: rowsTimesV<P, 2>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-      default: rowsTimesV<P, 1>(X, ldx, Vj, H.ld, j0, H.nf, out); break;
-    }
+    withWidth(std::min(kChunk, r - j0), [&](auto w) {
+      rowsTimesV<P, decltype(w)::value>(X, ldx, Vj, H.ld, j0, H.nf, out);
+    });
   }
   // W(j, p) = sum_{q <= j} XV(q, p) T(q, j)
   for (int j = 0; j < r; ++j) {
@@ -160,16 +170,9 @@ inline void applyToRowPackets(const LevelReflector& H, int r, double* X, int ldx
   for (int j0 = 0; j0 < r; j0 += kChunk) {
     const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
     const double* in = W + kLanes * P * j0;
-    switch (std::min(kChunk, r - j0)) {
-      case 8: rowsMinusWVt<P, 8>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 7: rowsMinusWVt<P, 7>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 6: rowsMinusWVt<P, 6>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 5: rowsMinusWVt<P, 5>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 4: rowsMinusWVt<P, 4>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 3: rowsMinusWVt<P, 3>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      case 2: rowsMinusWVt<P, 2>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-      default: rowsMinusWVt<P, 1>(X, ldx, Vj, H.ld, j0, H.nf, in); break;
-    }
+    withWidth(std::min(kChunk, r - j0), [&](auto w) {
+      rowsMinusWVt<P, decltype(w)::value>(X, ldx, Vj, H.ld, j0, H.nf, in);
+    });
   }
 }
 
