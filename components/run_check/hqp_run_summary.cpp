@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
     std::optional<Eigen::Vector3d> target;
     struct Segment { Eigen::Vector3d target; double final_error = NAN; long states = 0; };
     std::vector<Segment> segments;
+    constexpr double kBelowTolerance = 1e-9;  // [m]
     long states = 0, below_ds = 0, bad_lines = 0;
     double max_violation = 0, min_distance = INFINITY;
     std::map<int, double> preexisting;
@@ -163,7 +164,8 @@ int main(int argc, char** argv) {
             min_distance = d;
             closest_pair = checker.pairName(pair);
           }
-          below = below || d < d_s;
+          // Held at d_s, the distance sits at d_s to rounding (1e-15 m below): not a violation.
+          below = below || d < d_s - kBelowTolerance;
         }
         if (below) ++below_ds;
         if (feet0.empty()) {
@@ -204,7 +206,7 @@ int main(int argc, char** argv) {
     std::printf("  max joint-limit violation   %.2e%s%s\n", max_violation, worst_joint.empty() ? "" : " at ",
                 worst_joint.c_str());
     if (std::isfinite(min_distance))
-      std::printf("  min collision distance      %.4f m (%s; d_s %.4f m; %ld states below d_s)\n", min_distance,
+      std::printf("  min collision distance      %.4f m (%s; d_s %.4f m; %ld states below d_s - 1e-9 m)\n", min_distance,
                   closest_pair.c_str(), d_s, below_ds);
     else
       std::printf("  min collision distance      > 0.05 m (no pair within 5 cm)\n");
