@@ -101,6 +101,23 @@ TEST_F(Fixture, TheStackDecidesTheLevel) {
   EXPECT_EQ(open.assemble(cycle.input).levels[0].rows(), open.nv() - 6 + 2) << "joint limits + the published rows";
 }
 
+TEST_F(Fixture, LatestModeCountsABlocksAgeFromTheStateItWasComputedFrom) {
+  // Received just now, but computed from a state 5 control periods (25 ms at this stack's
+  // 5 ms) before the current one: stale, although its arrival is fresh.
+  ASSERT_DOUBLE_EQ(controller.config().control_period, 0.005);
+  ExternalBlock old = block("self_collision", n(), 100);
+  tracker.offer(old, 2.000);
+  tracker.select(2.001, TimingMode::kLatest, 103, cycle);  // 3 states = 15 ms: within the 20 ms deadline
+  EXPECT_FALSE(cycle.hold) << cycle.hold_reason;
+  EXPECT_NE(cycle.input.slots[0], nullptr);
+  tracker.select(2.002, TimingMode::kLatest, 105, cycle);
+  EXPECT_TRUE(cycle.hold);
+  EXPECT_NE(cycle.hold_reason.find("stale (computed from state 100, 5 states = 25.0 ms before this one > 20.0 ms)"),
+            std::string::npos)
+      << cycle.hold_reason;
+  EXPECT_EQ(cycle.input.slots[0], nullptr);
+}
+
 TEST_F(Fixture, LatestModeHoldsWhenARequiredBlockIsStaleAndResumes) {
   ExternalBlock b = block("self_collision", n(), 1);
   tracker.offer(b, 1.000);

@@ -122,6 +122,15 @@ void BlockTracker::select(double now, TimingMode mode, std::uint64_t seq, Cycle&
       why = "no block for state " + std::to_string(seq) + " (newest from state " + std::to_string(s.block.state_seq) + ")";
     } else if (mode == TimingMode::kLatest && now - s.received > s.config.deadline_s) {
       why = "stale (" + ms(now - s.received) + " > " + ms(s.config.deadline_s) + ")";
+    } else if (mode == TimingMode::kLatest && seq > s.block.state_seq &&
+               static_cast<double>(seq - s.block.state_seq) * controller_.config().control_period > s.config.deadline_s) {
+      // A block that arrived just now may still describe an old state (its producer
+      // lagged): its age counts from the state it was computed from, one control
+      // period per state.
+      const std::uint64_t lag = seq - s.block.state_seq;
+      why = "stale (computed from state " + std::to_string(s.block.state_seq) + ", " + std::to_string(lag) +
+            " states = " + ms(static_cast<double>(lag) * controller_.config().control_period) + " before this one > " +
+            ms(s.config.deadline_s) + ")";
     }
     const bool usable = why.empty();
     if (usable) {
