@@ -813,6 +813,39 @@ TEST(HcodRobustness, MultipliersSatisfyStationarityWithCorrectSigns) {
               strict_sign_violations);
 }
 
+TEST(HcodRobustness, TimeWarmStartedMultipliersSatisfyStationarityWithCorrectSigns) {
+  // Along trajectories the time warm start certifies the replayed active set, or
+  // goes on searching from the replayed blocks, or resumes after a certified
+  // prefix: whichever path, the multipliers at the final point must hold.
+  int failures = 0, steps = 0, replay_steps = 0;
+  std::string first;
+  for (std::uint32_t seed = 0; seed < 6; ++seed) {
+    RandomTrajectoryOptions t;
+    t.problem.n = 20 + 4 * static_cast<int>(seed);
+    t.problem.bounds_level_vars = seed % 2 ? t.problem.n : 0;
+    t.problem.levels = {{6, 5, 0, 0.6}, {4, 3, 1, 0.5}, {8, 5, 2, 0.6}, {6, 4, 2, 0.0}};
+    t.problem.two_sided_fraction = 0.4;
+    t.problem.activity = 0.6;
+    t.steps = 120;
+    t.drift = 0.6;
+    t.toggle_probability = seed % 3 == 0 ? 0.02 : 0.0;  // rows that come and go
+    const std::vector<Problem> traj = randomTrajectory(t, std::uint32_t{900 + seed});
+    HcodSolver warm;  // time warm start and multipliers on by default
+    for (std::size_t s = 0; s < traj.size(); ++s) {
+      const Result& r = warm.solve(traj[s]);
+      ASSERT_EQ(r.status, Status::Optimal) << "seed " << seed << " step " << s << ": " << r.message;
+      ++steps;
+      replay_steps += r.iterations == 1;
+      const std::string why = checkMultipliers(traj[s], r);
+      if (!why.empty() && failures++ == 0) first = "seed " + std::to_string(seed) + " step " + std::to_string(s) + ": " + why;
+    }
+  }
+  EXPECT_EQ(failures, 0) << failures << " of " << steps << " steps; first: " << first;
+  EXPECT_GT(replay_steps, steps / 10) << "the replay must be exercised";
+  EXPECT_GT(steps - replay_steps, steps / 20) << "and the searches after a failed certificate";
+  std::printf("time-warm multipliers: %d steps, %d certified by the replay, %d failures\n", steps, replay_steps, failures);
+}
+
 TEST(HcodRobustness, EqualityStackMultipliersWithDependentAndConflictingRows) {
   // The equality-only fast path folds a level's dependent rows into its L rows
   // by reflections from the left and gives lambda from those reflections: stacks
