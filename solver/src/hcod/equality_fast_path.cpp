@@ -34,6 +34,23 @@ inline int packets(int len) { return (len + kLanes - 1) / kLanes; }
 constexpr double kMaskTable[2 * kLanes] = {1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0};
 inline Packet laneMask(int valid) { return ConstPacketMap(kMaskTable + kLanes - valid); }
 
+/// Calls f(q, std::integral_constant<int, w>) over the columns [0, r) in groups
+/// of G (w = G) and then the remainder (0 < w < G): the kernels take the group
+/// width as a template argument, their accumulators in registers.
+template <int W, typename F>
+inline void callWidth(int q, int w, F& f) {
+  if constexpr (W > 0) {
+    if (w == W) f(q, std::integral_constant<int, W>{});
+    else callWidth<W - 1>(q, w, f);
+  }
+}
+template <int G, typename F>
+inline void inGroups(int r, F&& f) {
+  int q = 0;
+  for (; q + G <= r; q += G) f(q, std::integral_constant<int, G>{});
+  if (q < r) callWidth<G - 1>(q, r - q, f);
+}
+
 // --- contiguous vectors (columns of V, rows of S): packets along the vector ---
 
 /// d[q] = x . V_q for C columns of V (stride ldv), over np packets: x is read once.
@@ -50,14 +67,7 @@ inline void dotColumns(const double* x, const double* V, int ldv, int np, double
 
 /// d[0:r) = x^T V[:, 0:r), four columns per pass over x.
 inline void dotAll(const double* x, const double* V, int ldv, int np, int r, double* d) {
-  int q = 0;
-  for (; q + 4 <= r; q += 4) dotColumns<4>(x, V + q * ldv, ldv, np, d + q);
-  switch (r - q) {
-    case 3: dotColumns<3>(x, V + q * ldv, ldv, np, d + q); break;
-    case 2: dotColumns<2>(x, V + q * ldv, ldv, np, d + q); break;
-    case 1: dotColumns<1>(x, V + q * ldv, ldv, np, d + q); break;
-    default: break;
-  }
+  inGroups<4>(r, [&](int q, auto w) { dotColumns<decltype(w)::value>(x, V + q * ldv, ldv, np, d + q); });
 }
 
 /// x -= sum_q w[q] V_q for C columns of V, over np packets: x is read and written once.
@@ -72,14 +82,7 @@ inline void subtractColumns(double* x, const double* V, int ldv, int np, const d
 
 /// x -= V[:, 0:r) w, four columns per pass over x.
 inline void subtractAll(double* x, const double* V, int ldv, int np, int r, const double* w) {
-  int q = 0;
-  for (; q + 4 <= r; q += 4) subtractColumns<4>(x, V + q * ldv, ldv, np, w + q);
-  switch (r - q) {
-    case 3: subtractColumns<3>(x, V + q * ldv, ldv, np, w + q); break;
-    case 2: subtractColumns<2>(x, V + q * ldv, ldv, np, w + q); break;
-    case 1: subtractColumns<1>(x, V + q * ldv, ldv, np, w + q); break;
-    default: break;
-  }
+  inGroups<4>(r, [&](int q, auto c) { subtractColumns<decltype(c)::value>(x, V + q * ldv, ldv, np, w + q); });
 }
 
 // --- packets of 8 rows of the column-major stacked rows (column stride ldx) ---
@@ -129,35 +132,16 @@ struct LevelReflector {
   int nf;           ///< free columns of the level (rows of V)
 };
 
-/// Calls f(std::integral_constant<int, w>) for a chunk width w in 1..8: the
-/// kernels take the width as a template argument (their accumulators in registers).
-template <typename F>
-inline void withWidth(int w, F&& f) {
-  switch (w) {
-    case 8: f(std::integral_constant<int, 8>{}); break;
-    case 7: f(std::integral_constant<int, 7>{}); break;
-    case 6: f(std::integral_constant<int, 6>{}); break;
-    case 5: f(std::integral_constant<int, 5>{}); break;
-    case 4: f(std::integral_constant<int, 4>{}); break;
-    case 3: f(std::integral_constant<int, 3>{}); break;
-    case 2: f(std::integral_constant<int, 2>{}); break;
-    default: f(std::integral_constant<int, 1>{}); break;
-  }
-}
-
 /// X <- X H_0 ... H_{r-1} = X - ((X V) T) V^T for P packets of 8 rows (X: their
 /// first free column). Reflection q is zero above its row q, so chunk j0 of the
 /// products starts at column j0. Scratch XV and W: kLanes r P each.
 template <int P>
 inline void applyToRowPackets(const LevelReflector& H, int r, double* X, int ldx, double* XV, double* W) {
   constexpr int kChunk = 8;  // reflections whose X V stays in registers
-  for (int j0 = 0; j0 < r; j0 += kChunk) {
-    const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
-    double* out = XV + kLanes * P * j0;
-    withWidth(std::min(kChunk, r - j0), [&](auto w) {
-      rowsTimesV<P, decltype(w)::value>(X, ldx, Vj, H.ld, j0, H.nf, out);
-    });
-  }
+  inGroups<kChunk>(r, [&](int j0, auto w) {
+    rowsTimesV<P, decltype(w)::value>(X, ldx, H.V + static_cast<std::ptrdiff_t>(j0) * H.ld, H.ld, j0, H.nf,
+                                      XV + kLanes * P * j0);
+  });
   // W(j, p) = sum_{q <= j} XV(q, p) T(q, j)
   for (int j = 0; j < r; ++j) {
     const double* Tj = H.T + static_cast<std::ptrdiff_t>(j) * H.ld;
@@ -167,13 +151,10 @@ inline void applyToRowPackets(const LevelReflector& H, int r, double* X, int ldx
       PacketMap(W + kLanes * (j * P + p)) = s;
     }
   }
-  for (int j0 = 0; j0 < r; j0 += kChunk) {
-    const double* Vj = H.V + static_cast<std::ptrdiff_t>(j0) * H.ld;
-    const double* in = W + kLanes * P * j0;
-    withWidth(std::min(kChunk, r - j0), [&](auto w) {
-      rowsMinusWVt<P, decltype(w)::value>(X, ldx, Vj, H.ld, j0, H.nf, in);
-    });
-  }
+  inGroups<kChunk>(r, [&](int j0, auto w) {
+    rowsMinusWVt<P, decltype(w)::value>(X, ldx, H.V + static_cast<std::ptrdiff_t>(j0) * H.ld, H.ld, j0, H.nf,
+                                        W + kLanes * P * j0);
+  });
 }
 
 /// Rows [0, count) of X (column stride ldx) <- X (I - tau v v^T), v supported on
