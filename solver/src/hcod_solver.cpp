@@ -33,21 +33,6 @@ void detectScaledIdentity(detail::Workspace& ws, int k, const Level& L) {
   ws.identity_coef[k] = c;
 }
 
-/// What validate() checks, less the finiteness of the entries of A, which
-/// prepareRows() sees in the row norms it computes anyway (one pass over A
-/// instead of two). False sends the problem to validate() for the message.
-bool shapesAndBoundsValid(const Problem& p) {
-  if (p.n < 1 || p.levels.empty()) return false;
-  for (const Level& L : p.levels) {
-    const Eigen::Index m = L.A.rows();
-    if ((m > 0 && L.A.cols() != p.n) || L.lb.size() != m || L.ub.size() != m) return false;
-    if (!L.row_ids.empty() && static_cast<Eigen::Index>(L.row_ids.size()) != m) return false;
-    if (m > 0 && !((L.lb.array() <= L.ub.array()) && (L.lb.array() < kInf) && (L.ub.array() > -kInf)).all())
-      return false;
-  }
-  return true;
-}
-
 /// Copies bounds, recognises simple-bound rows (one non-zero) and row norms.
 /// Returns true when every row is an equality; all_finite is false when a
 /// row norm is not finite (an entry is NaN or infinite, or the norm overflows).
@@ -145,8 +130,10 @@ const Result& HcodSolver::solve(const Problem& problem) {
     reset();
     return res;
   };
-  if (!shapesAndBoundsValid(problem))
-    if (auto error = validate(problem)) return refuse(*error);
+  // A's entries are seen in the row norms prepareRows computes anyway (one
+  // pass over A instead of two); validate() words a non-finite one below.
+  // (The full check words the first error in problem order.)
+  if (validate(problem, /*check_entries=*/false)) return refuse(*validate(problem));
   ws_->resize(problem);
   ws_->problem = &problem;
   ws_->t_decomposition = 0;

@@ -50,7 +50,7 @@ std::string where(const Problem& p, int k) {
 }
 }  // namespace
 
-std::optional<ValidationError> validate(const Problem& p) {
+std::optional<ValidationError> validate(const Problem& p, bool check_entries) {
   auto fail = [&](int level, int row, const char* field, const std::string& what) {
     std::ostringstream os;
     if (level >= 0) os << where(p, level);
@@ -74,7 +74,7 @@ std::optional<ValidationError> validate(const Problem& p) {
       return fail(k, -1, "row_ids", "has " + std::to_string(L.row_ids.size()) + " entries for " + std::to_string(m) + " rows");
     // Fast path, vectorised: 0 * x is NaN exactly when x is not finite; the
     // comparisons are false with a NaN. Row by row only to name the culprit.
-    const bool all_finite = m == 0 || !std::isnan((L.A.array() * 0.0).sum());
+    const bool all_finite = m == 0 || !check_entries || !std::isnan((L.A.array() * 0.0).sum());
     const bool bounds_ok = m == 0 || ((L.lb.array() <= L.ub.array()) && (L.lb.array() < kInf) &&
                                       (L.ub.array() > -kInf)).all();
     if (all_finite && bounds_ok) continue;

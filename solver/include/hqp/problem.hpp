@@ -57,6 +57,8 @@ struct ValidationError {
 };
 
 /// Checks sizes, NaN/inf in A, NaN in bounds, lb > ub, lb = +inf, ub = -inf.
-std::optional<ValidationError> validate(const Problem& problem);
+/// With check_entries = false, everything but the entries of A (a caller that
+/// reads A anyway can see a non-finite entry in its row norms, then call again).
+std::optional<ValidationError> validate(const Problem& problem, bool check_entries = true);
 
 }  // namespace hqp
