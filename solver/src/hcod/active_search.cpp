@@ -137,19 +137,8 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
   return accepted;
 }
 
-Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
-  current_level_ = k;
-  const bool final_stage = (k == ws_.levels);
-  const int pre = preBlock(k);
-  const int own = final_stage ? -1 : ownBlock(k);
-  const int last = final_stage ? pre : own;
-  const int kmax = final_stage ? ws_.levels - 1 : k;
-
-  if (continue_replayed) {
-    // The replay left this stage's remembered active set decomposed and its
-    // point feasible; only a multiplier sign failed: the search goes on from
-    // there (the first iteration releases that row).
-  } else if (!opt_.level_warm_start && k > 0) {
+void ActiveSearch::prepareStage(int k, int pre, int last) {
+  if (!opt_.level_warm_start && k > 0) {
     // "From scratch": forget the rows that earlier stages activated in higher
     // levels; this stage finds its own active set again.
     for (int kk = 0; kk < k; ++kk) {
@@ -160,16 +149,28 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
     rebuildBlocks(ws_, 0, 2 * k - 1, opt_.rank_threshold);
     ws_.t_decomposition += usSince(t0);
   }
-  if (!continue_replayed) {
-    if (!final_stage) initialOwnRows(k);
-    // With a time warm start the guessed hard rows are placed first, so that
-    // the own block is factorised once.
-    if (!(use_memory_ && !ws_.memory[pre].empty() && tryHardGuess(k, pre, last))) {
-      const auto t0 = Clock::now();
-      rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
-      ws_.t_decomposition += usSince(t0);
-    }
+  if (k < ws_.levels) initialOwnRows(k);
+  // With a time warm start the guessed hard rows are placed first, so that
+  // the own block is factorised once.
+  if (!(use_memory_ && !ws_.memory[pre].empty() && tryHardGuess(k, pre, last))) {
+    const auto t0 = Clock::now();
+    rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
+    ws_.t_decomposition += usSince(t0);
   }
+}
+
+Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
+  current_level_ = k;
+  const bool final_stage = (k == ws_.levels);
+  const int pre = preBlock(k);
+  const int own = final_stage ? -1 : ownBlock(k);
+  const int last = final_stage ? pre : own;
+  const int kmax = final_stage ? ws_.levels - 1 : k;
+
+  // With continue_replayed, the replay left this stage's remembered active set
+  // decomposed and its point feasible, only a multiplier sign failed: the
+  // search goes on from there (its first iteration releases that row).
+  if (!continue_replayed) prepareStage(k, pre, last);
 
   const double dir_eps = 1e-13;
   for (;;) {
@@ -228,7 +229,6 @@ void ActiveSearch::computeTarget(int from, int last) {
     const bool soft = (b % 2 == 1) && b < 2 * ws_.levels;
     if (soft && opt_.damping > 0) {
       // min ||L dy - s||^2 + mu^2 ||dy||^2  ->  (L^T L + mu^2 I) dy = L^T s
-      // (only L's lower triangle is maintained: use triangular views on both sides)
       // L with its (unmaintained) upper part zeroed, in a preallocated buffer:
       // a triangular-view product would allocate its dense copy.
       auto Ld = ws_.hT.topLeftCorner(r, r);

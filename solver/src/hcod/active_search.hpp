@@ -42,6 +42,9 @@ class ActiveSearch {
   /// `levels` when there is none.
   int firstInfeasibleLevel(int levels) const;
   void clearBlocksFrom(int first_block);
+  /// A stage's start: its own rows (eq. 45) and its blocks, with the guess of
+  /// the time warm start (or, level warm start off, the earlier stages' hard rows dropped).
+  void prepareStage(int k, int pre, int last);
   void initialOwnRows(int k);
   bool tryHardGuess(int k, int pre, int own);
   /// ustar = LSE optimum of blocks from..last with the current point fixed
