@@ -166,9 +166,10 @@ TEST(HqpSolveCli, WarmStartRepeatOutAndSummary) {
     for (std::size_t i = 0; i < once.size(); ++i) {
       EXPECT_EQ(once[i].status, thrice[i].status) << once[i].name;
       ASSERT_EQ(once[i].x.size(), thrice[i].x.size()) << once[i].name;
-      if (once[i].x.size() > 0)
+      if (once[i].x.size() > 0) {
         EXPECT_LE((once[i].x - thrice[i].x).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + once[i].x.lpNorm<Eigen::Infinity>()))
             << once[i].name;
+      }
     }
   }
 }
