@@ -126,6 +126,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
     res.status = Status::InvalidInput;
     res.message = error.message;
     res.iterations = 0;
+    res.warm_start = WarmStart::Cold;
     res.timings = {};
     reset();
     return res;
@@ -150,6 +151,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
 
   Status status;
   const bool equality_fast = equality_only && options_.damping == 0.0;
+  res.warm_start = WarmStart::Cold;
   if (equality_fast) {
     status = detail::solveEqualityOnly(*ws_, options_);
     if (status == Status::InvalidInput) return refuseNonFinite();
@@ -160,6 +162,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
     const bool use_memory = !equality_only && options_.time_warm_start && ws_->memory_valid;
     detail::ActiveSearch search(*ws_, options_, use_memory);
     status = search.run();
+    res.warm_start = search.warmStart();
     if (options_.compute_multipliers && status == Status::Optimal)
       for (int k = 0; k < ws_->levels; ++k) search.levelMultipliers(k, res.lambda[k]);
   }

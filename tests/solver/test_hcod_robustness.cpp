@@ -846,6 +846,64 @@ TEST(HcodRobustness, TimeWarmStartedMultipliersSatisfyStationarityWithCorrectSig
   std::printf("time-warm multipliers: %d steps, %d certified by the replay, %d failures\n", steps, replay_steps, failures);
 }
 
+TEST(HcodRobustness, ImplicitBasisReplayCertifiesFullRankStacksLikeTheSearch) {
+  // The replay on an implicit basis (implicit_replay.cpp) certifies a
+  // remembered set whose rows are all exact: full-rank tasks over joint-limit
+  // bounds and inequalities, then a velocity level u = 0 (scaled identity) or
+  // nothing (the minimum-norm stage). Its answers must be the cold search's,
+  // with multipliers that hold, and it must be the path most steps take.
+  int steps = 0, implicit = 0, failures = 0;
+  int outcome[4] = {0, 0, 0, 0};  // by WarmStart
+  std::string first;
+  for (std::uint32_t seed = 0; seed < 8; ++seed) {
+    const bool velocity = seed % 2 == 0;
+    RandomTrajectoryOptions t;
+    t.problem.n = 30 + 2 * static_cast<int>(seed);
+    t.problem.bounds_level_vars = t.problem.n - 10;
+    t.problem.levels = {{8, 8, 0, 1.0}, {3, 3, 0, 0.0}, {6, 6, 0, 0.0}, {3, 3, 0, 0.3}};
+    t.problem.two_sided_fraction = 0.3;
+    t.problem.activity = 0.4;
+    t.problem.conflict_noise = 0.0;
+    t.steps = 150;
+    t.drift = 0.4;
+    std::vector<Problem> traj = randomTrajectory(t, std::uint32_t{1700 + seed});
+    for (Problem& p : traj) {
+      if (!velocity) continue;
+      Level v;
+      v.name = "velocity";
+      v.A = 0.5 * Eigen::MatrixXd::Identity(p.n, p.n);
+      v.lb = v.ub = Eigen::VectorXd::Constant(p.n, 0.1 * static_cast<double>(seed));
+      p.levels.push_back(v);
+    }
+    HcodSolver warm;
+    SolverOptions cold_options;
+    cold_options.time_warm_start = false;
+    HcodSolver cold(cold_options);
+    for (std::size_t s = 0; s < traj.size(); ++s) {
+      const Result& rw = warm.solve(traj[s]);
+      ASSERT_EQ(rw.status, Status::Optimal) << "seed " << seed << " step " << s << ": " << rw.message;
+      ++steps;
+      implicit += rw.warm_start == WarmStart::CertifiedImplicit;
+      outcome[static_cast<int>(rw.warm_start)]++;
+      std::string why = checkMultipliers(traj[s], rw);
+      const Eigen::VectorXd u = rw.u;
+      const std::vector<Eigen::VectorXd> w = rw.w;
+      const Result& rc = cold.solve(traj[s]);
+      ASSERT_EQ(rc.status, Status::Optimal);
+      const ViolationComparison cmp = compareViolations(traj[s], w, rc.w);
+      if (!cmp.agree) why += " violations differ from the cold solve: " + cmp.message;
+      if ((u - rc.u).norm() > 1e-7 * (1 + u.norm())) why += " u differs from the cold solve";
+      if (!why.empty() && failures++ == 0)
+        first = "seed " + std::to_string(seed) + " step " + std::to_string(s) + ": " + why;
+    }
+  }
+  EXPECT_EQ(failures, 0) << failures << " of " << steps << " steps; first: " << first;
+  EXPECT_GT(implicit, steps / 2) << "the implicit replay must certify most steps of these stacks";
+  std::printf("implicit-basis replay: %d of %d steps certified (explicit HCOD %d, searched %d, cold %d), %d failures\n",
+              implicit, steps, outcome[static_cast<int>(WarmStart::CertifiedExplicit)],
+              outcome[static_cast<int>(WarmStart::Searched)], outcome[static_cast<int>(WarmStart::Cold)], failures);
+}
+
 TEST(HcodRobustness, EqualityStackMultipliersWithDependentAndConflictingRows) {
   // The equality-only fast path folds a level's dependent rows into its L rows
   // by reflections from the left and gives lambda from those reflections: stacks

@@ -34,6 +34,14 @@ struct SolveTimings {
   double warm_start_us = 0;     ///< applying the previous active set / step
 };
 
+/// What the time warm start (paper Sec. XI) did in a solve of the HCOD solver.
+enum class WarmStart : signed char {
+  Cold,               ///< no remembered active set (first solve, reset, layout change, option off, equality-only)
+  CertifiedImplicit,  ///< the remembered set was optimal, certified on an implicit basis (no search)
+  CertifiedExplicit,  ///< the remembered set was optimal, certified on the explicit HCOD (it holds a conflict)
+  Searched,           ///< the remembered set was not optimal: the search went on from it
+};
+
 struct Result {
   Status status = Status::Optimal;
   std::string message;
@@ -53,6 +61,7 @@ struct Result {
   /// Filled by the HCOD solver; baselines may leave it empty.
   std::vector<Eigen::VectorXd> lambda;
   int iterations = 0;
+  WarmStart warm_start = WarmStart::Cold;
   SolveTimings timings;
   double solve_us() const { return timings.total_us; }
 };

@@ -52,6 +52,10 @@ Status ActiveSearch::run() {
   // With the time warm start, the remembered active set is replayed first
   // (active_set_replay.cpp); the search solves the stages it could not certify.
   const int first = use_memory_ ? replayRemembered() : 0;
+  if (use_memory_)
+    warm_start_ = first < stages       ? WarmStart::Searched
+                  : implicit_certified_ ? WarmStart::CertifiedImplicit
+                                        : WarmStart::CertifiedExplicit;
   if (first == stages) return Status::Optimal;
   for (int k = first; k < ws_.levels; ++k) {
     const Status s = solveLevel(k, continue_replayed_ && k == first);
@@ -445,6 +449,10 @@ void ActiveSearch::deactivate(int g, int own) {
 }
 
 void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {
+  if (implicit_certified_) {  // computed by the certificate (same point, same active set)
+    lambda = ws_.level_lambda[k];
+    return;
+  }
   lambda.setZero();
   ws_.g.setZero();
   const Block& B = ws_.blocks[ownBlock(k)];

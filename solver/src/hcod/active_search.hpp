@@ -18,6 +18,9 @@ class ActiveSearch {
   /// Solves every level, then the minimum-norm stage when inequalities exist.
   Status run();
 
+  /// What the time warm start did (valid after run()).
+  WarmStart warmStart() const { return warm_start_; }
+
   /// Multipliers of level k's problem at the final point (Result::lambda[k]).
   void levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda);
 
@@ -33,6 +36,15 @@ class ActiveSearch {
   /// stage's blocks are kept and ws.u is their point, feasible, where its
   /// search goes on.
   int replayRemembered();
+  /// The remembered active set, loaded in the blocks, factorised with an
+  /// implicit basis and certified (implicit_replay.cpp). True: ws.u is the
+  /// optimum and level_lambda holds every level's multipliers; false (a row
+  /// adds no rank, or a test fails): nothing but scratch was changed.
+  bool replayImplicitBasis();
+  /// The implicit replay's tests: own rows exact, and the multipliers of the
+  /// identity level and of the minimum-norm stage (signs and the
+  /// lexicographic rule, as wrongSignMultiplier). Fills level_lambda.
+  bool certifyImplicit(int slots, int identity_block);
   /// Appends the remembered rows of block b (levels <= max_level) that still
   /// exist and are not active yet; stops and returns false when the block's
   /// preallocated size would be exceeded.
@@ -73,6 +85,8 @@ class ActiveSearch {
   int max_iterations_;
   bool bland_ = false;
   bool continue_replayed_ = false;
+  bool implicit_certified_ = false;  ///< replayImplicitBasis succeeded: multipliers in level_lambda
+  WarmStart warm_start_ = WarmStart::Cold;
   int current_level_ = 0;
   bool has_inequalities_ = false;
 };

@@ -78,8 +78,12 @@ int ActiveSearch::replayRemembered() {
     loaded = loaded && loadRemembered(ownBlock(k), k);
   }
   loaded = loaded && loadRemembered(preBlock(p), p - 1);
-  if (loaded) rebuildBlocks(ws_, 0, preBlock(p), opt_.rank_threshold);
   ws_.t_decomposition += usSince(t0);
+  // Most steps keep a full-rank set: certified without forming Y (implicit_replay.cpp).
+  if (loaded && opt_.damping == 0.0 && replayImplicitBasis()) return stages;
+  const auto t_explicit = Clock::now();
+  if (loaded) rebuildBlocks(ws_, 0, preBlock(p), opt_.rank_threshold);
+  ws_.t_decomposition += usSince(t_explicit);
 
   const auto t1 = Clock::now();
   if (!loaded) {

@@ -95,6 +95,17 @@ bool Workspace::resize(const Problem& p) {
   eq_ftau.setZero(n);
   eq_y.setZero(eq_ld);
   eq_lrow.assign(std::max(total, 1), 0);
+  ib_X.resize(n, n);
+  ib_V.resize(n, n);
+  ib_tau.resize(n);
+  ib_var_of_col.resize(n);
+  ib_col_of_var.resize(n);
+  ib_slot_row.resize(n);
+  ib_slot_block.resize(n);
+  ib_y.resize(n);
+  ib_z.resize(n);
+  ib_w.resize(n);
+  ib_P.resize(8 * static_cast<Eigen::Index>(n));
   level_lambda_valid.assign(L, 0);
   scratch_values.reserve(total + 1);
   level_lambda.resize(L);

@@ -142,6 +142,21 @@ class Workspace {
   std::vector<int> eq_lrow;  ///< per level, its rows in W order: L rows (offset + p), then N rows
   int eq_rank = 0;
 
+  // --- implicit-basis replay (implicit_replay.cpp) ---
+  /// The remembered active set factorised with Y kept implicit,
+  /// Y = P H_0 H_1 ... H_{n-1}: P a permutation (bound rows met before any
+  /// reflection move their variable's column), H_p the reflection of pivot p
+  /// (none where ib_tau[p] is 0). Active row s of the block order
+  /// ("slot" s, pivot s) then has coordinates a_s^T Y = [ib_X(s, 0..s), 0, ...]:
+  /// the stacked active rows are A_act = [X 0] Y^T with X lower triangular.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ib_X;  ///< n x n
+  Eigen::MatrixXd ib_V;          ///< column p, rows p+1..n-1: essential part of H_p's vector
+  Eigen::VectorXd ib_tau;  ///< 0: no reflection at that pivot
+  std::vector<int> ib_var_of_col, ib_col_of_var;
+  std::vector<int> ib_slot_row, ib_slot_block;  ///< global row and block of each slot
+  Eigen::VectorXd ib_y, ib_z, ib_w;  ///< coordinates of u, of a gradient; scratch (n)
+  Eigen::VectorXd ib_P;  ///< a packet of 8 rows being factorised, by columns (8 n)
+
   // --- time warm start memory: pre and own rows of every level, final pre ---
   std::vector<std::vector<RememberedRow>> memory;  ///< size 2 * levels + 1
   bool memory_valid = false;

@@ -1,0 +1,266 @@
+// Time warm start with an implicit basis (paper Sec. XI; the HCOD of Sec. V
+// with Y kept as its reflections, as the equality fast path of Sec. VI does).
+//
+// Along a trajectory most steps keep the previous active set, and then every
+// block of the HCOD is full rank except the scaled-identity last level
+// (posture, velocity minimisation): all active rows together have the
+// factorisation A_act = [X 0] Y^T, X lower triangular, one reflection (or,
+// for a bound met before any reflection, one column swap) per row. Forming Y
+// explicitly, as the search needs it, costs O(n^2) per row; applying its
+// reflections to one row costs O(n) per reflection. So the remembered set is
+// first factorised this way, the stages solved by one forward substitution
+// (eq. 31 for every block at once) and certified by the tests that end a
+// stage of the search (eq. 38-39, and the lexicographic rule of IJRR 2014),
+// each stage's multipliers by one back substitution (eq. 39). Anything else —
+// a row that adds no rank (a conflict or a duplicate), damping, a failed
+// test — leaves the work to the explicit replay (active_set_replay.cpp).
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Householder>
+
+#include "active_search.hpp"
+#include "stopwatch.hpp"
+
+namespace hqp::detail {
+namespace {
+
+bool addsRank(double rho, double row_norm, double threshold) {
+  return rho > threshold * std::max(1.0, row_norm);
+}
+
+/// x <- H_p x (x in coordinates, n entries).
+void reflect(const Workspace& ws, int p, double* x) {
+  const int len = ws.n - p - 1;
+  const double tau = ws.ib_tau[p];
+  if (tau == 0.0) return;
+  Eigen::Map<Eigen::VectorXd> xt(x + p + 1, len);
+  const auto v = ws.ib_V.col(p).segment(p + 1, len);
+  const double s = tau * (x[p] + xt.dot(v));
+  x[p] -= s;
+  xt.noalias() -= s * v;
+}
+
+constexpr int kLanes = 8;
+using Packet = Eigen::Matrix<double, kLanes, 1>;
+
+/// The packet's rows (columns of P, kLanes wide) times H_p: s = x v, x -= tau s v^T.
+void reflectPacket(const Workspace& ws, int p, double* P) {
+  const double tau = ws.ib_tau[p];
+  if (tau == 0.0) return;
+  const int n = ws.n;
+  const double* v = ws.ib_V.col(p).data();
+  Packet s = Eigen::Map<const Packet>(P + p * kLanes);
+  for (int j = p + 1; j < n; ++j) s += v[j] * Eigen::Map<const Packet>(P + j * kLanes);
+  s *= tau;
+  Eigen::Map<Packet>(P + p * kLanes) -= s;
+  for (int j = p + 1; j < n; ++j) Eigen::Map<Packet>(P + j * kLanes) -= v[j] * s;
+}
+
+/// out = Y^T a with the reflections of pivots [0, np); a in variable order.
+void toCoordinates(const Workspace& ws, int np, const double* a, double* out) {
+  for (int c = 0; c < ws.n; ++c) out[c] = a[ws.ib_var_of_col[c]];
+  for (int p = 0; p < np; ++p) reflect(ws, p, out);
+}
+
+/// u = Y y (y is overwritten).
+void fromCoordinates(const Workspace& ws, int np, double* y, Eigen::VectorXd& u) {
+  for (int p = np - 1; p >= 0; --p) reflect(ws, p, y);
+  for (int c = 0; c < ws.n; ++c) u[ws.ib_var_of_col[c]] = y[c];
+}
+
+}  // namespace
+
+bool ActiveSearch::replayImplicitBasis() {
+  const auto t0 = Clock::now();
+  const int n = ws_.n, p = ws_.levels;
+  const int num_blocks = 2 * p + 1;
+  auto& X = ws_.ib_X;
+  auto give_up = [&]() {
+    ws_.t_decomposition += usSince(t0);
+    return false;
+  };
+  // A scaled-identity level owns every column left (y_Z = Z^T t / c): rows
+  // of later blocks would add no rank.
+  int identity_block = -1;
+  for (int b = 0; b < num_blocks; ++b) {
+    const Block& B = ws_.blocks[b];
+    if (identity_block >= 0 && B.m() > 0) return give_up();
+    if ((b % 2 == 1) && b < 2 * p && ws_.identity_coef[b / 2] != 0.0 && B.m() == n) identity_block = b;
+  }
+  // When every active row is exact (no row adds a conflict, which is what
+  // this replay accepts), the final point is the one that holds all of them
+  // and is closest to the identity level's target (or of minimum norm), and
+  // the only stages with non-zero multipliers are those whose objective sees
+  // all the active rows as hard: the identity level and the minimum-norm
+  // stage. Both are independent of the rows' order, so bounds come first,
+  // each by a column swap (Y stays a permutation), and the dense rows after,
+  // in priority order, one reflection each.
+  for (int j = 0; j < n; ++j) ws_.ib_var_of_col[j] = ws_.ib_col_of_var[j] = j;
+  int slots = 0;
+  for (int b = 0; b < num_blocks; ++b) {
+    if (b == identity_block) continue;
+    for (const int g : ws_.blocks[b].rows) {
+      const RowInfo& r = ws_.rows[g];
+      if (r.bound_var < 0) continue;
+      const int c = ws_.ib_col_of_var[r.bound_var];
+      // A variable bounded twice: the second row adds no rank.
+      if (c < slots || !addsRank(std::abs(r.bound_coef), r.norm, opt_.rank_threshold)) return give_up();
+      const int v_here = ws_.ib_var_of_col[slots];
+      ws_.ib_var_of_col[slots] = r.bound_var;
+      ws_.ib_var_of_col[c] = v_here;
+      ws_.ib_col_of_var[r.bound_var] = slots;
+      ws_.ib_col_of_var[v_here] = c;
+      X.row(slots).head(slots).setZero();
+      X(slots, slots) = r.bound_coef;
+      ws_.ib_tau[slots] = 0.0;
+      ws_.ib_slot_row[slots] = g;
+      ws_.ib_slot_block[slots] = b;
+      ++slots;
+    }
+  }
+  // Dense rows in packets of kLanes rows, held by columns in ib_P (entry
+  // (j, lane) at j * kLanes + lane): a reflection is applied to a whole packet
+  // with one vector operation per coordinate.
+  double* P = ws_.ib_P.data();
+  int packet_rows[kLanes], packet_blocks[kLanes];
+  auto factorPacket = [&](int lanes) {
+    if (slots + lanes > n) return false;
+    std::fill(P, P + static_cast<std::ptrdiff_t>(n) * kLanes, 0.0);
+    for (int q = 0; q < lanes; ++q) {
+      const double* a = ws_.A.row(packet_rows[q]).data();
+      for (int c = 0; c < n; ++c) P[c * kLanes + q] = a[ws_.ib_var_of_col[c]];
+    }
+    for (int piv = 0; piv < slots; ++piv) reflectPacket(ws_, piv, P);
+    for (int q = 0; q < lanes; ++q) {
+      const int g = packet_rows[q];
+      const int len = n - slots;
+      auto rest = ws_.ib_w.head(len);
+      for (int j = 0; j < len; ++j) rest[j] = P[(slots + j) * kLanes + q];
+      if (!addsRank(rest.norm(), ws_.rows[g].norm, opt_.rank_threshold)) return false;
+      auto essential = ws_.ib_V.col(slots).segment(slots + 1, len - 1);
+      double tau = 0, beta = 0;
+      rest.makeHouseholder(essential, tau, beta);
+      ws_.ib_tau[slots] = tau;
+      // The packet's later rows: this row is zeroed first (its entries from
+      // the pivot on become beta, 0, ...), so that it is left alone.
+      for (int j = slots; j < n; ++j) P[j * kLanes + q] = 0.0;
+      reflectPacket(ws_, slots, P);
+      P[slots * kLanes + q] = beta;
+      double* x = X.row(slots).data();
+      for (int j = 0; j <= slots; ++j) x[j] = P[j * kLanes + q];
+      ws_.ib_slot_row[slots] = g;
+      ws_.ib_slot_block[slots] = packet_blocks[q];
+      ++slots;
+    }
+    return true;
+  };
+  int lanes = 0;
+  for (int b = 0; b < num_blocks; ++b) {
+    if (b == identity_block) continue;
+    for (const int g : ws_.blocks[b].rows) {
+      if (ws_.rows[g].bound_var >= 0) continue;
+      packet_rows[lanes] = g;
+      packet_blocks[lanes] = b;
+      if (++lanes == kLanes) {
+        if (!factorPacket(lanes)) return give_up();
+        lanes = 0;
+      }
+    }
+  }
+  if (lanes > 0 && !factorPacket(lanes)) return give_up();
+
+  // Eq. (31) for every block at once: y_s = (e_s - X_s,<s y_<s) / X_ss; the
+  // identity level takes what is left, the rest of y is 0 (minimum norm).
+  auto& y = ws_.ib_y;
+  for (int s = 0; s < slots; ++s) {
+    const double t = ws_.rows[ws_.ib_slot_row[s]].target();
+    y[s] = (t - X.row(s).head(s).dot(y.head(s))) / X(s, s);
+  }
+  if (identity_block >= 0) {
+    const int level = identity_block / 2;
+    toCoordinates(ws_, slots, ws_.identity_target[level].data(), ws_.ib_z.data());
+    y.tail(n - slots) = ws_.ib_z.tail(n - slots) / ws_.identity_coef[level];
+  } else {
+    y.tail(n - slots).setZero();
+  }
+  ws_.ib_w = y;
+  fromCoordinates(ws_, slots, ws_.ib_w.data(), ws_.u);
+  ws_.t_decomposition += usSince(t0);
+
+  const auto t1 = Clock::now();
+  const bool ok = certifyImplicit(slots, identity_block) && firstInfeasibleLevel(p) == p;
+  ++ws_.iterations;
+  if (!ok) ws_.u.setZero();  // the explicit replay starts from 0
+  implicit_certified_ = ok;
+  ws_.t_warm += usSince(t1);
+  return ok;
+}
+
+bool ActiveSearch::certifyImplicit(int slots, int identity_block) {
+  const int n = ws_.n, p = ws_.levels;
+  const auto& X = ws_.ib_X;
+  const auto& y = ws_.ib_y;
+  auto& z = ws_.ib_z;
+  const double mtol = opt_.multiplier_tolerance;
+  const double ftol = opt_.feasibility_tolerance;
+  for (int k = 0; k < p; ++k) ws_.level_lambda[k].setZero();
+  // Own rows of the other levels: exact (lambda = w = 0 up to rounding), or
+  // the set has a conflict this replay does not decompose.
+  for (int s = 0; s < slots; ++s) {
+    const int b = ws_.ib_slot_block[s];
+    if (b % 2 == 0 || b == 2 * p) continue;
+    const int g = ws_.ib_slot_row[s];
+    const RowInfo& r = ws_.rows[g];
+    const double w = X.row(s).head(s + 1).dot(y.head(s + 1)) - r.target();
+    if (std::abs(w) > ftol * (1 + std::abs(r.target()))) return false;
+    ws_.level_lambda[b / 2][g] = w;
+  }
+  const int id_level = identity_block >= 0 ? identity_block / 2 : -1;
+  // Eq. (39) over every active row, X^T lambda = z from the last slot, for
+  // the stage whose gradient is Y^T g = z; rows of levels below `stage`
+  // with a wrong sign fail the test unless the identity level (the only
+  // level in between with non-zero multipliers) needs them (IJRR 2014's
+  // lexicographic rule, as wrongSignMultiplier).
+  auto backSubstituteAll = [&](int stage, Eigen::VectorXd* lambda) {
+    for (int s = slots - 1; s >= 0; --s) {
+      const double lam = z[s] / X(s, s);
+      z.head(s).noalias() -= lam * X.row(s).head(s).transpose();
+      const int g = ws_.ib_slot_row[s];
+      if (lambda) (*lambda)[g] = lam;
+      const RowInfo& r = ws_.rows[g];
+      if (r.equality) continue;
+      const double au = X.row(s).head(s + 1).dot(y.head(s + 1));
+      if (violation(g, au) > ftol * (1 + std::abs(r.target()))) continue;  // keeps its frozen slack
+      const double scale = mtol * std::max(1.0, r.norm);
+      if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) continue;
+      const bool needed = id_level >= 0 && r.level < id_level && id_level < stage &&
+                          std::abs(ws_.level_lambda[id_level][g]) > scale;
+      if (!needed) return false;
+    }
+    return true;
+  };
+  if (id_level >= 0) {
+    // Own rows c u_j = t_j: lambda = w, the gradient -c w in variable order.
+    auto& lambda = ws_.level_lambda[id_level];
+    const double c = ws_.identity_coef[id_level];
+    for (const int g : ws_.blocks[identity_block].rows) {
+      const RowInfo& r = ws_.rows[g];
+      const double w = c * ws_.u[r.bound_var] - r.lb;
+      lambda[g] = w;
+      ws_.ib_w[r.bound_var] = -c * w;
+    }
+    toCoordinates(ws_, slots, ws_.ib_w.data(), z.data());
+    current_level_ = id_level;
+    if (!backSubstituteAll(id_level, &lambda)) return false;
+  }
+  if (has_inequalities_) {
+    z = -y;  // minimum-norm stage: objective 1/2 ||u||^2, the identity level's columns its own
+    z.tail(n - slots).setZero();
+    current_level_ = p;
+    if (!backSubstituteAll(p, nullptr)) return false;
+  }
+  return true;
+}
+
+}  // namespace hqp::detail
