@@ -38,7 +38,7 @@ int ActiveSearch::findRow(int level, std::int64_t id) const {
 
 Status ActiveSearch::run() {
   ws_.u.setZero();
-  ws_.resetBasis();
+  if (!use_memory_) ws_.resetBasis();  // else by the replay, when it needs Y
   for (Block& B : ws_.blocks) {
     B.rows.clear();
     B.r = 0;

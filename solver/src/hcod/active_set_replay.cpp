@@ -82,6 +82,7 @@ int ActiveSearch::replayRemembered() {
   // Most steps keep a full-rank set: certified without forming Y (implicit_replay.cpp).
   if (loaded && opt_.damping == 0.0 && replayImplicitBasis()) return stages;
   const auto t_explicit = Clock::now();
+  ws_.resetBasis();
   if (loaded) rebuildBlocks(ws_, 0, preBlock(p), opt_.rank_threshold);
   ws_.t_decomposition += usSince(t_explicit);
 

@@ -122,53 +122,57 @@ bool ActiveSearch::replayImplicitBasis() {
   // Dense rows in packets of kLanes rows, held by columns in ib_P (entry
   // (j, lane) at j * kLanes + lane): a reflection is applied to a whole packet
   // with one vector operation per coordinate.
-  double* P = ws_.ib_P.data();
-  int packet_rows[kLanes], packet_blocks[kLanes];
-  auto factorPacket = [&](int lanes) {
-    if (slots + lanes > n) return false;
-    std::fill(P, P + static_cast<std::ptrdiff_t>(n) * kLanes, 0.0);
-    for (int q = 0; q < lanes; ++q) {
-      const double* a = ws_.A.row(packet_rows[q]).data();
-      for (int c = 0; c < n; ++c) P[c * kLanes + q] = a[ws_.ib_var_of_col[c]];
-    }
-    for (int piv = 0; piv < slots; ++piv) reflectPacket(ws_, piv, P);
-    for (int q = 0; q < lanes; ++q) {
-      const int g = packet_rows[q];
-      const int len = n - slots;
-      auto rest = ws_.ib_w.head(len);
-      for (int j = 0; j < len; ++j) rest[j] = P[(slots + j) * kLanes + q];
-      if (!addsRank(rest.norm(), ws_.rows[g].norm, opt_.rank_threshold)) return false;
-      auto essential = ws_.ib_V.col(slots).segment(slots + 1, len - 1);
-      double tau = 0, beta = 0;
-      rest.makeHouseholder(essential, tau, beta);
-      ws_.ib_tau[slots] = tau;
-      // The packet's later rows: this row is zeroed first (its entries from
-      // the pivot on become beta, 0, ...), so that it is left alone.
-      for (int j = slots; j < n; ++j) P[j * kLanes + q] = 0.0;
-      reflectPacket(ws_, slots, P);
-      P[slots * kLanes + q] = beta;
-      double* x = X.row(slots).data();
-      for (int j = 0; j <= slots; ++j) x[j] = P[j * kLanes + q];
-      ws_.ib_slot_row[slots] = g;
-      ws_.ib_slot_block[slots] = packet_blocks[q];
-      ++slots;
-    }
-    return true;
-  };
-  int lanes = 0;
+  int dense = 0;
   for (int b = 0; b < num_blocks; ++b) {
     if (b == identity_block) continue;
     for (const int g : ws_.blocks[b].rows) {
       if (ws_.rows[g].bound_var >= 0) continue;
-      packet_rows[lanes] = g;
-      packet_blocks[lanes] = b;
-      if (++lanes == kLanes) {
-        if (!factorPacket(lanes)) return give_up();
-        lanes = 0;
-      }
+      if (slots + dense == n) return give_up();  // more rows than variables: one adds no rank
+      ws_.ib_slot_row[slots + dense] = g;
+      ws_.ib_slot_block[slots + dense] = b;
+      ++dense;
     }
   }
-  if (lanes > 0 && !factorPacket(lanes)) return give_up();
+  // The identity level's target t rides in a spare lane of the last packet:
+  // it receives every reflection, and Y^T t costs no pass of its own.
+  const double* t_var = identity_block >= 0 ? ws_.identity_target[identity_block / 2].data() : nullptr;
+  bool t_done = false;
+  double* P = ws_.ib_P.data();
+  for (int first = slots; first < slots + dense; first += kLanes) {
+    const int lanes = std::min(kLanes, slots + dense - first);
+    const bool carry_t = t_var && lanes < kLanes;
+    std::fill(P, P + static_cast<std::ptrdiff_t>(n) * kLanes, 0.0);
+    for (int q = 0; q < lanes; ++q) {
+      const double* a = ws_.A.row(ws_.ib_slot_row[first + q]).data();
+      for (int c = 0; c < n; ++c) P[c * kLanes + q] = a[ws_.ib_var_of_col[c]];
+    }
+    if (carry_t)
+      for (int c = 0; c < n; ++c) P[c * kLanes + lanes] = t_var[ws_.ib_var_of_col[c]];
+    for (int piv = 0; piv < first; ++piv) reflectPacket(ws_, piv, P);
+    for (int q = 0; q < lanes; ++q) {
+      const int s_new = first + q;
+      const int len = n - s_new;
+      auto rest = ws_.ib_w.head(len);
+      for (int j = 0; j < len; ++j) rest[j] = P[(s_new + j) * kLanes + q];
+      if (!addsRank(rest.norm(), ws_.rows[ws_.ib_slot_row[s_new]].norm, opt_.rank_threshold)) return give_up();
+      auto essential = ws_.ib_V.col(s_new).segment(s_new + 1, len - 1);
+      double tau = 0, beta = 0;
+      rest.makeHouseholder(essential, tau, beta);
+      ws_.ib_tau[s_new] = tau;
+      // The packet's later rows: this row is zeroed first (its entries from
+      // the pivot on become beta, 0, ...), so that it is left alone.
+      for (int j = s_new; j < n; ++j) P[j * kLanes + q] = 0.0;
+      reflectPacket(ws_, s_new, P);
+      P[s_new * kLanes + q] = beta;
+      double* x = X.row(s_new).data();
+      for (int j = 0; j <= s_new; ++j) x[j] = P[j * kLanes + q];
+    }
+    if (carry_t) {
+      for (int c = 0; c < n; ++c) ws_.ib_t[c] = P[c * kLanes + lanes];
+      t_done = true;
+    }
+  }
+  slots += dense;
 
   // Eq. (31) for every block at once: y_s = (e_s - X_s,<s y_<s) / X_ss; the
   // identity level takes what is left, the rest of y is 0 (minimum norm).
@@ -178,9 +182,8 @@ bool ActiveSearch::replayImplicitBasis() {
     y[s] = (t - X.row(s).head(s).dot(y.head(s))) / X(s, s);
   }
   if (identity_block >= 0) {
-    const int level = identity_block / 2;
-    toCoordinates(ws_, slots, ws_.identity_target[level].data(), ws_.ib_z.data());
-    y.tail(n - slots) = ws_.ib_z.tail(n - slots) / ws_.identity_coef[level];
+    if (!t_done) toCoordinates(ws_, slots, t_var, ws_.ib_t.data());
+    y.tail(n - slots) = ws_.ib_t.tail(n - slots) / ws_.identity_coef[identity_block / 2];
   } else {
     y.tail(n - slots).setZero();
   }
@@ -241,16 +244,15 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block) {
     return true;
   };
   if (id_level >= 0) {
-    // Own rows c u_j = t_j: lambda = w, the gradient -c w in variable order.
+    // Own rows c u_j = t_j: lambda = w = c u - t; the gradient is -c w, whose
+    // coordinates are -c (c y - Y^T t): zero on the identity level's columns.
     auto& lambda = ws_.level_lambda[id_level];
     const double c = ws_.identity_coef[id_level];
     for (const int g : ws_.blocks[identity_block].rows) {
       const RowInfo& r = ws_.rows[g];
-      const double w = c * ws_.u[r.bound_var] - r.lb;
-      lambda[g] = w;
-      ws_.ib_w[r.bound_var] = -c * w;
+      lambda[g] = c * ws_.u[r.bound_var] - r.lb;
     }
-    toCoordinates(ws_, slots, ws_.ib_w.data(), z.data());
+    z.head(slots) = -c * (c * y.head(slots) - ws_.ib_t.head(slots));
     current_level_ = id_level;
     if (!backSubstituteAll(id_level, &lambda)) return false;
   }

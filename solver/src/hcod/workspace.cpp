@@ -105,6 +105,7 @@ bool Workspace::resize(const Problem& p) {
   ib_y.resize(n);
   ib_z.resize(n);
   ib_w.resize(n);
+  ib_t.resize(n);
   ib_P.resize(8 * static_cast<Eigen::Index>(n));
   level_lambda_valid.assign(L, 0);
   scratch_values.reserve(total + 1);

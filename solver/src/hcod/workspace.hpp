@@ -155,6 +155,7 @@ class Workspace {
   std::vector<int> ib_var_of_col, ib_col_of_var;
   std::vector<int> ib_slot_row, ib_slot_block;  ///< global row and block of each slot
   Eigen::VectorXd ib_y, ib_z, ib_w;  ///< coordinates of u, of a gradient; scratch (n)
+  Eigen::VectorXd ib_t;  ///< Y^T t, t the identity level's target
   Eigen::VectorXd ib_P;  ///< a packet of 8 rows being factorised, by columns (8 n)
 
   // --- time warm start memory: pre and own rows of every level, final pre ---
