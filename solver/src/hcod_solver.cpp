@@ -81,6 +81,18 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
   return equality_only;
 }
 
+/// Result::w from the prepared rows (as computeSlacks, which multiplies every
+/// level's whole A): a simple bound is coef * u_j, another row a contiguous dot.
+void workspaceSlacks(const detail::Workspace& ws, const Eigen::VectorXd& u, std::vector<Eigen::VectorXd>& w) {
+  for (int k = 0; k < ws.levels; ++k) {
+    for (int g = ws.level_offset[k]; g < ws.level_offset[k + 1]; ++g) {
+      const detail::RowInfo& r = ws.rows[g];
+      const double v = ws.rowDot(g, u);
+      w[k][g - ws.level_offset[k]] = v < r.lb ? v - r.lb : (v > r.ub ? v - r.ub : 0.0);
+    }
+  }
+}
+
 void fillActiveSets(const detail::Workspace& ws, Result& res) {
   for (int k = 0; k < ws.levels; ++k) {
     res.active[k].clear();
@@ -180,7 +192,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
     else if (status != Status::Optimal) reset();
   }
   if (equality_fast) detail::equalitySlacks(*ws_, res.w);
-  else computeSlacks(problem, res.u, res.w);
+  else workspaceSlacks(*ws_, res.u, res.w);
   fillActiveSets(*ws_, res);
   const double total_us = std::chrono::duration<double, std::micro>(Clock::now() - t_start).count();
   res.timings.total_us = total_us;
