@@ -49,6 +49,9 @@ Methods (columns "method"):
   hcod-warm      time_warm_start = true: one solver instance solves the steps of the
                  trajectory in order, reset() between passes (a single-problem case
                  is re-solved with the previous solve's active set)
+  hcod-warm-loop the same, each step first written (untimed) into one Problem reused
+                 across steps, as a control loop writes its problem every cycle: the
+                 matrices are in cache (hcod-warm reads each stored step from memory)
   svd, cod       SVD / COD recursion (equality-only cases; n/a otherwise)
   cascade        the dense cascade solved from scratch at each level
 
@@ -105,17 +108,19 @@ bool matchesAny(const std::string& name, const std::vector<std::string>& words) 
 
 // ---------------------------------------------------------------- methods
 
-enum class Kind { HcodCold, HcodL2L, HcodScratch, HcodWarm, Svd, Cod, Cascade };
+enum class Kind { HcodCold, HcodL2L, HcodScratch, HcodWarm, HcodWarmLoop, Svd, Cod, Cascade };
 struct Method {
   const char* name;
   Kind kind;
 };
 const Method kMethods[] = {{"hcod-cold", Kind::HcodCold},       {"hcod-l2l", Kind::HcodL2L},
                            {"hcod-scratch", Kind::HcodScratch}, {"hcod-warm", Kind::HcodWarm},
+                           {"hcod-warm-loop", Kind::HcodWarmLoop},
                            {"svd", Kind::Svd},                  {"cod", Kind::Cod},
                            {"cascade", Kind::Cascade}};
 
-bool isHcod(Kind k) { return k == Kind::HcodCold || k == Kind::HcodL2L || k == Kind::HcodScratch || k == Kind::HcodWarm; }
+bool isTimeWarm(Kind k) { return k == Kind::HcodWarm || k == Kind::HcodWarmLoop; }
+bool isHcod(Kind k) { return k == Kind::HcodCold || k == Kind::HcodL2L || k == Kind::HcodScratch || isTimeWarm(k); }
 
 std::unique_ptr<hqp::HlspSolver> makeSolver(Kind kind, const Config& cfg) {
   hqp::SolverOptions o;
@@ -131,6 +136,7 @@ std::unique_ptr<hqp::HlspSolver> makeSolver(Kind kind, const Config& cfg) {
       o.level_warm_start = false;
       return std::make_unique<hqp::HcodSolver>(o);
     case Kind::HcodWarm:
+    case Kind::HcodWarmLoop:
       o.time_warm_start = true;
       o.level_warm_start = true;
       return std::make_unique<hqp::HcodSolver>(o);
@@ -241,15 +247,15 @@ CaseFacts verifyCase(const BenchCase& c, const Config& cfg) {
     if (m.kind == Kind::Cascade || m.kind == Kind::HcodL2L || !applicable(m.kind, c)) continue;
     auto solver = makeSolver(m.kind, cfg);
     const bool fatal = isHcod(m.kind);
-    const int passes = m.kind == Kind::HcodWarm ? 2 : 1;  // the second pass checks reset()
+    const int passes = isTimeWarm(m.kind) ? 2 : 1;  // the second pass checks reset()
     for (int pass = 0; pass < passes; ++pass) {
       solver->reset();
       for (std::size_t i = 0; i < c.problems.size(); ++i) {
-        if (m.kind != Kind::HcodWarm) solver->reset();
+        if (!isTimeWarm(m.kind)) solver->reset();
         const Problem& p = c.problems[i];
         const Result& r = solver->solve(p);
         check(m.name, p, i, r, fatal);
-        if (m.kind == Kind::HcodWarm && c.problems.size() == 1) check(m.name, p, i, solver->solve(p), fatal);
+        if (isTimeWarm(m.kind) && c.problems.size() == 1) check(m.name, p, i, solver->solve(p), fatal);
         if (m.kind == Kind::HcodCold && r.status == Status::Optimal) {
           const auto v = violations(p, r.u);
           for (std::size_t k = 0; k < L && k < p.levels.size(); ++k) {
@@ -315,7 +321,12 @@ Measurement measure(const BenchCase& c, const Method& m, const Config& cfg) {
     return out;
   }
   auto solver = makeSolver(m.kind, cfg);
-  const bool warm = m.kind == Kind::HcodWarm;
+  const bool warm = isTimeWarm(m.kind);
+  // hcod-warm-loop: each step is first written (untimed) into one Problem, as a
+  // control loop writes its problem every cycle; its matrices are then in cache,
+  // where hcod-warm reads each stored step's from memory.
+  const bool rewrite = m.kind == Kind::HcodWarmLoop;
+  Problem written = c.problems.front();
   const std::size_t P = c.problems.size();
   const bool traj = P > 1;
   const int repeat = cfg.repeat > 0 ? cfg.repeat : (traj ? 10 : 2000);
@@ -325,8 +336,21 @@ Measurement measure(const BenchCase& c, const Method& m, const Config& cfg) {
   out.clean_us.reserve(capacity);
   long long iter_sum = 0;
 
-  auto one = [&](const Problem& p, bool record) {
+  auto one = [&](const Problem& stored, bool record) {
     if (!warm) solver->reset();
+    if (rewrite && written.levels.size() != stored.levels.size()) {
+      written = stored;
+    } else if (rewrite) {
+      written.name = stored.name;
+      written.n = stored.n;
+      for (std::size_t k = 0; k < stored.levels.size(); ++k) {
+        written.levels[k].A = stored.levels[k].A;
+        written.levels[k].lb = stored.levels[k].lb;
+        written.levels[k].ub = stored.levels[k].ub;
+        written.levels[k].row_ids = stored.levels[k].row_ids;
+      }
+    }
+    const Problem& p = rewrite ? written : stored;
     const long switches = record ? involuntarySwitches() : 0;  // outside the timed region
     const long allocs = hqp::bench::allocationCount();
     const auto t0 = Clock::now();
@@ -673,8 +697,8 @@ int main(int argc, char** argv) {
     o += "]}\n";
     std::fputs(o.c_str(), stdout);
   } else {
-    const std::string rule(127, '-');
-    std::printf("\n%-12s | %-12s | %10s | %10s | %10s | %10s | %10s | %6s | %7s | %6s | %7s | %s\n", "case", "method",
+    const std::string rule(129, '-');
+    std::printf("\n%-12s | %-14s | %10s | %10s | %10s | %10s | %10s | %6s | %7s | %6s | %7s | %s\n", "case", "method",
                 "median us", "p99 us", "min us", "clean med", "clean p99", "preem", "iters", "allocs", "samples",
                 "status");
     std::printf("%s\n", rule.c_str());
@@ -683,7 +707,7 @@ int main(int argc, char** argv) {
       if (!last_case.empty() && m.case_name != last_case) std::printf("%s\n", rule.c_str());
       last_case = m.case_name;
       if (!m.applicable) {
-        std::printf("%-12s | %-12s | %10s | %10s | %10s | %10s | %10s | %6s | %7s | %6s | %7s | %s\n",
+        std::printf("%-12s | %-14s | %10s | %10s | %10s | %10s | %10s | %6s | %7s | %6s | %7s | %s\n",
                     m.case_name.c_str(), m.method.c_str(), "n/a", "n/a", "n/a", "n/a", "n/a", "-", "n/a", "-", "-",
                     "has inequalities");
         continue;
@@ -697,7 +721,7 @@ int main(int argc, char** argv) {
         else std::snprintf(b, sizeof b, "-");
         return std::string(b);
       };
-      std::printf("%-12s | %-12s | %10.2f | %10.2f | %10.2f | %10s | %10s | %5.1f%% | %7.2f | %6.1f | %7zu | %s\n",
+      std::printf("%-12s | %-14s | %10.2f | %10.2f | %10.2f | %10s | %10s | %5.1f%% | %7.2f | %6.1f | %7zu | %s\n",
                   m.case_name.c_str(), m.method.c_str(), m.median, m.p99, m.min, cell(m.clean_median).c_str(),
                   cell(m.clean_p99).c_str(),
                   preempt_pct, m.iterations_mean, allocs, m.wall_us.size(), status.c_str());
@@ -723,6 +747,12 @@ int main(int argc, char** argv) {
                            (t.pass_clean ? "" : " (" + num(t.measured_clean / t.limit) + "x)"))
                               .c_str());
     }
+    for (const char* name : {"humanoid", "collision"})
+      if (const Measurement* loop = find(ms, name, "hcod-warm-loop"))
+        std::printf("\n%s time-warm, problem written each cycle (hcod-warm-loop): median %.2f us, p99 %.2f us "
+                    "(not a target line: the targets time the stored steps, hcod-warm)",
+                    name, loop->median, loop->p99);
+    std::printf("\n");
     if (const Measurement* h = find(ms, "paper-36x6", "hcod-cold"))
       if (const Measurement* s = find(ms, "paper-36x6", "svd"))
         std::printf("\nSVD/HCOD speed-up on the 36x6 stack: %.1fx (svd %.2f us / hcod-cold %.2f us, medians); "
