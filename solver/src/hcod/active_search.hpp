@@ -41,10 +41,22 @@ class ActiveSearch {
   /// optimum and level_lambda holds every level's multipliers; false (a row
   /// adds no rank, or a test fails): nothing but scratch was changed.
   bool replayImplicitBasis();
+  /// The implicit replay's factorisation of the rows in the blocks: returns the
+  /// number of rows ("slots"), -1 when one adds no rank. target_done: Y^T t of
+  /// the identity level was computed on the way (ws.ib_t).
+  int factorImplicit(int identity_block, bool& target_done);
+  /// y and u = Y y of the factorised set (eq. 31 for every block at once).
+  void solveImplicit(int slots, int identity_block, bool target_done);
   /// The implicit replay's tests: own rows exact, and the multipliers of the
   /// identity level and of the minimum-norm stage (signs and the
-  /// lexicographic rule, as wrongSignMultiplier). Fills level_lambda.
-  bool certifyImplicit(int slots, int identity_block);
+  /// lexicographic rule, as wrongSignMultiplier). Fills level_lambda. On a
+  /// wrong sign, release is the worst row (-1 when an own row is not exact).
+  bool certifyImplicit(int slots, int identity_block, int& release);
+  /// The row outside the own blocks of levels < `levels` most violated at ws.u
+  /// (relative to 1 + |bound|, beyond the feasibility tolerance), or -1.
+  int mostViolatedRow(int levels) const;
+  /// Guesses (rows added or released) the implicit replay may try.
+  static constexpr int kImplicitGuesses = 4;
   /// Appends the remembered rows of block b (levels <= max_level) that still
   /// exist and are not active yet; stops and returns false when the block's
   /// preallocated size would be exceeded.

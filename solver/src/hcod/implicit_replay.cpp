@@ -72,22 +72,107 @@ void fromCoordinates(const Workspace& ws, int np, double* y, Eigen::VectorXd& u)
 }  // namespace
 
 bool ActiveSearch::replayImplicitBasis() {
-  const auto t0 = Clock::now();
   const int n = ws_.n, p = ws_.levels;
   const int num_blocks = 2 * p + 1;
-  auto& X = ws_.ib_X;
-  auto give_up = [&]() {
-    ws_.t_decomposition += usSince(t0);
-    return false;
-  };
   // A scaled-identity level owns every column left (y_Z = Z^T t / c): rows
   // of later blocks would add no rank.
   int identity_block = -1;
   for (int b = 0; b < num_blocks; ++b) {
     const Block& B = ws_.blocks[b];
-    if (identity_block >= 0 && B.m() > 0) return give_up();
+    if (identity_block >= 0 && B.m() > 0) return false;
     if ((b % 2 == 1) && b < 2 * p && ws_.identity_coef[b / 2] != 0.0 && B.m() == n) identity_block = b;
   }
+  // Rows the point violates join the set, rows with a wrong-sign multiplier
+  // leave it, and the set is factorised and certified again: a guess, each
+  // one verified by the whole certificate (the search's own steps are left
+  // to the explicit path). The guessed rows are hard rows of the stage that
+  // sees every row as hard (the identity level's, or the minimum-norm one).
+  const int guess_block = identity_block >= 0 ? identity_block - 1 : preBlock(p);
+  const int guess_levels = identity_block >= 0 ? identity_block / 2 : p;
+  // Guesses are undone when the replay gives up, so that the explicit path
+  // starts from the remembered set: row guess_row[i] was released from block
+  // guess_from[i], or added (guess_from[i] = -1). A released row is never
+  // added again (no cycling).
+  int guess_row[kImplicitGuesses], guess_from[kImplicitGuesses];
+  int guesses = 0;
+  auto undo = [&]() {
+    for (int i = guesses - 1; i >= 0; --i) {
+      RowInfo& r = ws_.rows[guess_row[i]];
+      if (guess_from[i] < 0) {
+        Block& G = ws_.blocks[guess_block];
+        G.rows.erase(std::find(G.rows.begin(), G.rows.end(), guess_row[i]));
+        r.block = -1;
+      } else {
+        r.block = guess_from[i];
+        ws_.blocks[guess_from[i]].rows.push_back(guess_row[i]);
+      }
+    }
+  };
+  for (;;) {
+    const auto t0 = Clock::now();
+    bool target_done = false;
+    const int slots = factorImplicit(identity_block, target_done);
+    if (slots >= 0) solveImplicit(slots, identity_block, target_done);
+    ws_.t_decomposition += usSince(t0);
+    if (slots < 0) break;  // a row adds no rank: a conflict or a duplicate
+    const auto t1 = Clock::now();
+    ++ws_.iterations;
+    int release = -1;
+    const bool signs = certifyImplicit(slots, identity_block, release);
+    const int add = signs ? mostViolatedRow(p) : -1;
+    ws_.t_warm += usSince(t1);
+    if (signs && add < 0) {
+      implicit_certified_ = true;
+      return true;
+    }
+    if (guesses == kImplicitGuesses) break;
+    if (!signs) {
+      if (release < 0) break;  // an own row is not exact: a conflict
+      RowInfo& r = ws_.rows[release];
+      Block& B = ws_.blocks[r.block];
+      B.rows.erase(std::find(B.rows.begin(), B.rows.end(), release));
+      guess_row[guesses] = release;
+      guess_from[guesses++] = r.block;
+      r.block = -1;
+      continue;
+    }
+    RowInfo& r = ws_.rows[add];
+    Block& G = ws_.blocks[guess_block];
+    bool released = false;
+    for (int i = 0; i < guesses; ++i) released = released || (guess_row[i] == add && guess_from[i] >= 0);
+    if (r.block >= 0 || r.level >= guess_levels || released || G.m() >= static_cast<int>(G.rows.capacity())) break;
+    r.side = ws_.rowDot(add, ws_.u) < r.lb ? -1 : 1;
+    r.block = guess_block;
+    G.rows.push_back(add);
+    guess_row[guesses] = add;
+    guess_from[guesses++] = -1;
+  }
+  undo();
+  ws_.u.setZero();  // the explicit replay starts from 0
+  return false;
+}
+
+int ActiveSearch::mostViolatedRow(int levels) const {
+  const double tol = opt_.feasibility_tolerance;
+  int worst = -1;
+  double worst_v = 0.0;
+  for (int g = 0; g < ws_.level_offset[levels]; ++g) {
+    const RowInfo& r = ws_.rows[g];
+    if (r.block >= 0 && r.block % 2 == 1 && r.block < 2 * ws_.levels) continue;  // own rows keep their slack
+    const double au = ws_.rowDot(g, ws_.u);
+    const double v = au < r.lb ? (r.lb - au) / (1 + std::abs(r.lb)) : (au > r.ub ? (au - r.ub) / (1 + std::abs(r.ub)) : 0.0);
+    if (v > tol && v > worst_v) {
+      worst = g;
+      worst_v = v;
+    }
+  }
+  return worst;
+}
+
+int ActiveSearch::factorImplicit(int identity_block, bool& target_done) {
+  const int n = ws_.n, p = ws_.levels;
+  const int num_blocks = 2 * p + 1;
+  auto& X = ws_.ib_X;
   // When every active row is exact (no row adds a conflict, which is what
   // this replay accepts), the final point is the one that holds all of them
   // and is closest to the identity level's target (or of minimum norm), and
@@ -105,7 +190,7 @@ bool ActiveSearch::replayImplicitBasis() {
       if (r.bound_var < 0) continue;
       const int c = ws_.ib_col_of_var[r.bound_var];
       // A variable bounded twice: the second row adds no rank.
-      if (c < slots || !addsRank(std::abs(r.bound_coef), r.norm, opt_.rank_threshold)) return give_up();
+      if (c < slots || !addsRank(std::abs(r.bound_coef), r.norm, opt_.rank_threshold)) return -1;
       const int v_here = ws_.ib_var_of_col[slots];
       ws_.ib_var_of_col[slots] = r.bound_var;
       ws_.ib_var_of_col[c] = v_here;
@@ -127,7 +212,7 @@ bool ActiveSearch::replayImplicitBasis() {
     if (b == identity_block) continue;
     for (const int g : ws_.blocks[b].rows) {
       if (ws_.rows[g].bound_var >= 0) continue;
-      if (slots + dense == n) return give_up();  // more rows than variables: one adds no rank
+      if (slots + dense == n) return -1;  // more rows than variables: one adds no rank
       ws_.ib_slot_row[slots + dense] = g;
       ws_.ib_slot_block[slots + dense] = b;
       ++dense;
@@ -154,7 +239,7 @@ bool ActiveSearch::replayImplicitBasis() {
       const int len = n - s_new;
       auto rest = ws_.ib_w.head(len);
       for (int j = 0; j < len; ++j) rest[j] = P[(s_new + j) * kLanes + q];
-      if (!addsRank(rest.norm(), ws_.rows[ws_.ib_slot_row[s_new]].norm, opt_.rank_threshold)) return give_up();
+      if (!addsRank(rest.norm(), ws_.rows[ws_.ib_slot_row[s_new]].norm, opt_.rank_threshold)) return -1;
       auto essential = ws_.ib_V.col(s_new).segment(s_new + 1, len - 1);
       double tau = 0, beta = 0;
       rest.makeHouseholder(essential, tau, beta);
@@ -173,7 +258,13 @@ bool ActiveSearch::replayImplicitBasis() {
     }
   }
   slots += dense;
+  target_done = t_done;
+  return slots;
+}
 
+void ActiveSearch::solveImplicit(int slots, int identity_block, bool target_done) {
+  const int n = ws_.n;
+  const auto& X = ws_.ib_X;
   // Eq. (31) for every block at once: y_s = (e_s - X_s,<s y_<s) / X_ss; the
   // identity level takes what is left, the rest of y is 0 (minimum norm).
   auto& y = ws_.ib_y;
@@ -182,31 +273,23 @@ bool ActiveSearch::replayImplicitBasis() {
     y[s] = (t - X.row(s).head(s).dot(y.head(s))) / X(s, s);
   }
   if (identity_block >= 0) {
-    if (!t_done) toCoordinates(ws_, slots, t_var, ws_.ib_t.data());
+    if (!target_done) toCoordinates(ws_, slots, ws_.identity_target[identity_block / 2].data(), ws_.ib_t.data());
     y.tail(n - slots) = ws_.ib_t.tail(n - slots) / ws_.identity_coef[identity_block / 2];
   } else {
     y.tail(n - slots).setZero();
   }
   ws_.ib_w = y;
   fromCoordinates(ws_, slots, ws_.ib_w.data(), ws_.u);
-  ws_.t_decomposition += usSince(t0);
-
-  const auto t1 = Clock::now();
-  const bool ok = certifyImplicit(slots, identity_block) && firstInfeasibleLevel(p) == p;
-  ++ws_.iterations;
-  if (!ok) ws_.u.setZero();  // the explicit replay starts from 0
-  implicit_certified_ = ok;
-  ws_.t_warm += usSince(t1);
-  return ok;
 }
 
-bool ActiveSearch::certifyImplicit(int slots, int identity_block) {
+bool ActiveSearch::certifyImplicit(int slots, int identity_block, int& release) {
   const int n = ws_.n, p = ws_.levels;
   const auto& X = ws_.ib_X;
   const auto& y = ws_.ib_y;
   auto& z = ws_.ib_z;
   const double mtol = opt_.multiplier_tolerance;
   const double ftol = opt_.feasibility_tolerance;
+  release = -1;
   for (int k = 0; k < p; ++k) ws_.level_lambda[k].setZero();
   // Own rows of the other levels: exact (lambda = w = 0 up to rounding), or
   // the set has a conflict this replay does not decompose.
@@ -224,8 +307,9 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block) {
   // the stage whose gradient is Y^T g = z; rows of levels below `stage`
   // with a wrong sign fail the test unless the identity level (the only
   // level in between with non-zero multipliers) needs them (IJRR 2014's
-  // lexicographic rule, as wrongSignMultiplier).
+  // lexicographic rule, as wrongSignMultiplier); the worst one is `release`.
   auto backSubstituteAll = [&](int stage, Eigen::VectorXd* lambda) {
+    double worst = 0.0;
     for (int s = slots - 1; s >= 0; --s) {
       const double lam = z[s] / X(s, s);
       z.head(s).noalias() -= lam * X.row(s).head(s).transpose();
@@ -239,9 +323,13 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block) {
       if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) continue;
       const bool needed = id_level >= 0 && r.level < id_level && id_level < stage &&
                           std::abs(ws_.level_lambda[id_level][g]) > scale;
-      if (!needed) return false;
+      const double how_wrong = std::abs(lam) / std::max(r.norm, 1e-300);
+      if (!needed && how_wrong > worst) {
+        worst = how_wrong;
+        release = g;
+      }
     }
-    return true;
+    return release < 0;
   };
   if (id_level >= 0) {
     // Own rows c u_j = t_j: lambda = w = c u - t; the gradient is -c w, whose
