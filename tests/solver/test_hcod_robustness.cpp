@@ -846,24 +846,29 @@ TEST(HcodRobustness, TimeWarmStartedMultipliersSatisfyStationarityWithCorrectSig
   std::printf("time-warm multipliers: %d steps, %d certified by the replay, %d failures\n", steps, replay_steps, failures);
 }
 
-TEST(HcodRobustness, ImplicitBasisReplayCertifiesFullRankStacksLikeTheSearch) {
-  // The replay on an implicit basis (implicit_replay.cpp) certifies a
-  // remembered set whose rows are all exact: full-rank tasks over joint-limit
-  // bounds and inequalities, then a velocity level u = 0 (scaled identity) or
-  // nothing (the minimum-norm stage). Its answers must be the cold search's,
-  // with multipliers that hold, and it must be the path most steps take.
-  int steps = 0, implicit = 0, failures = 0;
+TEST(HcodRobustness, ImplicitBasisReplayCertifiesTaskStacksLikeTheSearch) {
+  // The replay on an implicit basis (implicit_replay*.cpp) certifies the
+  // remembered set of tasks over joint-limit bounds and inequalities, then a
+  // velocity level c u = t (scaled identity) or nothing (the minimum-norm
+  // stage): sets whose rows are all exact (seeds 0-7), and sets with
+  // conflicts — rows dependent on higher levels, noisy targets (seeds 8-15:
+  // N rows, non-zero slacks and multipliers above the last level). Its
+  // answers must be the cold search's, with multipliers that hold, and it
+  // must be the path most steps take.
+  int steps = 0, implicit = 0, implicit_with_conflicts = 0, failures = 0;
   int outcome[4] = {0, 0, 0, 0};  // by WarmStart
   std::string first;
-  for (std::uint32_t seed = 0; seed < 8; ++seed) {
+  for (std::uint32_t seed = 0; seed < 16; ++seed) {
     const bool velocity = seed % 2 == 0;
+    const bool conflicts = seed >= 8;
     RandomTrajectoryOptions t;
-    t.problem.n = 30 + 2 * static_cast<int>(seed);
+    t.problem.n = 30 + 2 * static_cast<int>(seed % 8);
     t.problem.bounds_level_vars = t.problem.n - 10;
     t.problem.levels = {{8, 8, 0, 1.0}, {3, 3, 0, 0.0}, {6, 6, 0, 0.0}, {3, 3, 0, 0.3}};
+    if (conflicts) t.problem.levels = {{8, 6, 0, 1.0}, {3, 3, 0, 0.0}, {6, 4, 2, 0.0}, {4, 2, 2, 0.3}};
     t.problem.two_sided_fraction = 0.3;
     t.problem.activity = 0.4;
-    t.problem.conflict_noise = 0.0;
+    t.problem.conflict_noise = conflicts ? 0.2 : 0.0;
     t.steps = 150;
     t.drift = 0.4;
     std::vector<Problem> traj = randomTrajectory(t, std::uint32_t{1700 + seed});
@@ -884,6 +889,7 @@ TEST(HcodRobustness, ImplicitBasisReplayCertifiesFullRankStacksLikeTheSearch) {
       ASSERT_EQ(rw.status, Status::Optimal) << "seed " << seed << " step " << s << ": " << rw.message;
       ++steps;
       implicit += rw.warm_start == WarmStart::CertifiedImplicit;
+      implicit_with_conflicts += conflicts && rw.warm_start == WarmStart::CertifiedImplicit;
       outcome[static_cast<int>(rw.warm_start)]++;
       std::string why = checkMultipliers(traj[s], rw);
       const Eigen::VectorXd u = rw.u;
@@ -899,8 +905,10 @@ TEST(HcodRobustness, ImplicitBasisReplayCertifiesFullRankStacksLikeTheSearch) {
   }
   EXPECT_EQ(failures, 0) << failures << " of " << steps << " steps; first: " << first;
   EXPECT_GT(implicit, steps / 2) << "the implicit replay must certify most steps of these stacks";
-  std::printf("implicit-basis replay: %d of %d steps certified (explicit HCOD %d, searched %d, cold %d), %d failures\n",
-              implicit, steps, outcome[static_cast<int>(WarmStart::CertifiedExplicit)],
+  // Every active set of seeds 8-15 holds N rows: certified in priority order.
+  EXPECT_GT(implicit_with_conflicts, steps / 4) << "and most of those with conflicts";
+  std::printf("implicit-basis replay: %d of %d steps certified (%d with conflicts; explicit HCOD %d, searched %d, cold %d), %d failures\n",
+              implicit, steps, implicit_with_conflicts, outcome[static_cast<int>(WarmStart::CertifiedExplicit)],
               outcome[static_cast<int>(WarmStart::Searched)], outcome[static_cast<int>(WarmStart::Cold)], failures);
 }
 

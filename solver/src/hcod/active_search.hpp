@@ -52,6 +52,13 @@ class ActiveSearch {
   /// lexicographic rule, as wrongSignMultiplier). Fills level_lambda. On a
   /// wrong sign, release is the worst row (-1 when an own row is not exact).
   bool certifyImplicit(int slots, int identity_block, int& release);
+  /// The same set factorised in priority order with its N rows (conflicts)
+  /// kept, a QR per block that has some (implicit_replay_hierarchical.cpp):
+  /// returns the number of rows, -1 when a hard row adds no rank.
+  int factorHierarchical(int identity_block);
+  void solveHierarchical(int identity_block);
+  /// Every stage's tests on that factorisation (as certifyImplicit).
+  bool certifyHierarchical(int identity_block, int& release);
   /// The row outside the own blocks of levels < `levels` most violated at ws.u
   /// (relative to 1 + |bound|, beyond the feasibility tolerance), or -1.
   int mostViolatedRow(int levels) const;

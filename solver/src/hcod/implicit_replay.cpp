@@ -20,56 +20,12 @@
 #include <Eigen/Householder>
 
 #include "active_search.hpp"
+#include "implicit_basis.hpp"
 #include "stopwatch.hpp"
 
 namespace hqp::detail {
-namespace {
 
-bool addsRank(double rho, double row_norm, double threshold) {
-  return rho > threshold * std::max(1.0, row_norm);
-}
-
-/// x <- H_p x (x in coordinates, n entries).
-void reflect(const Workspace& ws, int p, double* x) {
-  const int len = ws.n - p - 1;
-  const double tau = ws.ib_tau[p];
-  if (tau == 0.0) return;
-  Eigen::Map<Eigen::VectorXd> xt(x + p + 1, len);
-  const auto v = ws.ib_V.col(p).segment(p + 1, len);
-  const double s = tau * (x[p] + xt.dot(v));
-  x[p] -= s;
-  xt.noalias() -= s * v;
-}
-
-constexpr int kLanes = 8;
-using Packet = Eigen::Matrix<double, kLanes, 1>;
-
-/// The packet's rows (columns of P, kLanes wide) times H_p: s = x v, x -= tau s v^T.
-void reflectPacket(const Workspace& ws, int p, double* P) {
-  const double tau = ws.ib_tau[p];
-  if (tau == 0.0) return;
-  const int n = ws.n;
-  const double* v = ws.ib_V.col(p).data();
-  Packet s = Eigen::Map<const Packet>(P + p * kLanes);
-  for (int j = p + 1; j < n; ++j) s += v[j] * Eigen::Map<const Packet>(P + j * kLanes);
-  s *= tau;
-  Eigen::Map<Packet>(P + p * kLanes) -= s;
-  for (int j = p + 1; j < n; ++j) Eigen::Map<Packet>(P + j * kLanes) -= v[j] * s;
-}
-
-/// out = Y^T a with the reflections of pivots [0, np); a in variable order.
-void toCoordinates(const Workspace& ws, int np, const double* a, double* out) {
-  for (int c = 0; c < ws.n; ++c) out[c] = a[ws.ib_var_of_col[c]];
-  for (int p = 0; p < np; ++p) reflect(ws, p, out);
-}
-
-/// u = Y y (y is overwritten).
-void fromCoordinates(const Workspace& ws, int np, double* y, Eigen::VectorXd& u) {
-  for (int p = np - 1; p >= 0; --p) reflect(ws, p, y);
-  for (int c = 0; c < ws.n; ++c) u[ws.ib_var_of_col[c]] = y[c];
-}
-
-}  // namespace
+using namespace implicit_basis;
 
 bool ActiveSearch::replayImplicitBasis() {
   const int n = ws_.n, p = ws_.levels;
@@ -85,21 +41,19 @@ bool ActiveSearch::replayImplicitBasis() {
   // Rows the point violates join the set, rows with a wrong-sign multiplier
   // leave it, and the set is factorised and certified again: a guess, each
   // one verified by the whole certificate (the search's own steps are left
-  // to the explicit path). The guessed rows are hard rows of the stage that
-  // sees every row as hard (the identity level's, or the minimum-norm one).
-  const int guess_block = identity_block >= 0 ? identity_block - 1 : preBlock(p);
+  // to the explicit path). Rows of the identity level or below are not guessed.
   const int guess_levels = identity_block >= 0 ? identity_block / 2 : p;
   // Guesses are undone when the replay gives up, so that the explicit path
   // starts from the remembered set: row guess_row[i] was released from block
-  // guess_from[i], or added (guess_from[i] = -1). A released row is never
-  // added again (no cycling).
+  // guess_from[i], or added to block -1 - guess_from[i]. A released row is
+  // never added again (no cycling).
   int guess_row[kImplicitGuesses], guess_from[kImplicitGuesses];
   int guesses = 0;
   auto undo = [&]() {
     for (int i = guesses - 1; i >= 0; --i) {
       RowInfo& r = ws_.rows[guess_row[i]];
       if (guess_from[i] < 0) {
-        Block& G = ws_.blocks[guess_block];
+        Block& G = ws_.blocks[-1 - guess_from[i]];
         G.rows.erase(std::find(G.rows.begin(), G.rows.end(), guess_row[i]));
         r.block = -1;
       } else {
@@ -110,15 +64,21 @@ bool ActiveSearch::replayImplicitBasis() {
   };
   for (;;) {
     const auto t0 = Clock::now();
+    // A set with a conflict (a row that adds no rank) is factorised again in
+    // priority order, its N rows kept (implicit_replay_hierarchical.cpp).
     bool target_done = false;
-    const int slots = factorImplicit(identity_block, target_done);
-    if (slots >= 0) solveImplicit(slots, identity_block, target_done);
+    int slots = factorImplicit(identity_block, target_done);
+    const bool hierarchical = slots < 0;
+    if (hierarchical) slots = factorHierarchical(identity_block);
+    if (slots >= 0 && hierarchical) solveHierarchical(identity_block);
+    else if (slots >= 0) solveImplicit(slots, identity_block, target_done);
     ws_.t_decomposition += usSince(t0);
-    if (slots < 0) break;  // a row adds no rank: a conflict or a duplicate
+    if (slots < 0) break;  // a hard row that adds no rank: left to the explicit HCOD
     const auto t1 = Clock::now();
     ++ws_.iterations;
     int release = -1;
-    const bool signs = certifyImplicit(slots, identity_block, release);
+    const bool signs = hierarchical ? certifyHierarchical(identity_block, release)
+                                    : certifyImplicit(slots, identity_block, release);
     const int add = signs ? mostViolatedRow(p) : -1;
     ws_.t_warm += usSince(t1);
     if (signs && add < 0) {
@@ -127,7 +87,7 @@ bool ActiveSearch::replayImplicitBasis() {
     }
     if (guesses == kImplicitGuesses) break;
     if (!signs) {
-      if (release < 0) break;  // an own row is not exact: a conflict
+      if (release < 0) break;  // an own row on the wrong side of its bound
       RowInfo& r = ws_.rows[release];
       Block& B = ws_.blocks[r.block];
       B.rows.erase(std::find(B.rows.begin(), B.rows.end(), release));
@@ -137,15 +97,20 @@ bool ActiveSearch::replayImplicitBasis() {
       continue;
     }
     RowInfo& r = ws_.rows[add];
-    Block& G = ws_.blocks[guess_block];
     bool released = false;
     for (int i = 0; i < guesses; ++i) released = released || (guess_row[i] == add && guess_from[i] >= 0);
-    if (r.block >= 0 || r.level >= guess_levels || released || G.m() >= static_cast<int>(G.rows.capacity())) break;
+    if (r.block >= 0 || r.level >= guess_levels || released) break;
+    // A hard row from the stage after its own level on: where the search
+    // would have met it at the latest (placed later, a fallback search of
+    // the next control step needs more iterations: measured).
+    const int gb = preBlock(r.level + 1);
+    Block& G = ws_.blocks[gb];
+    if (G.m() >= static_cast<int>(G.rows.capacity())) break;
     r.side = ws_.rowDot(add, ws_.u) < r.lb ? -1 : 1;
-    r.block = guess_block;
+    r.block = gb;
     G.rows.push_back(add);
     guess_row[guesses] = add;
-    guess_from[guesses++] = -1;
+    guess_from[guesses++] = -1 - gb;
   }
   undo();
   ws_.u.setZero();  // the explicit replay starts from 0

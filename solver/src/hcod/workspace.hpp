@@ -154,6 +154,14 @@ class Workspace {
   Eigen::VectorXd ib_tau;  ///< 0: no reflection at that pivot
   std::vector<int> ib_var_of_col, ib_col_of_var;
   std::vector<int> ib_slot_row, ib_slot_block;  ///< global row and block of each slot
+  /// Priority-order factorisation with N rows (implicit_replay_hierarchical.cpp):
+  /// pivot of each slot (-1: an N row), per block its first slot (size blocks
+  /// + 1), first column, rank and N-row count; the QR of a block with N rows
+  /// (column-major, at its first slot's offset) and its reflections' tau (by column).
+  std::vector<int> ib_slot_pivot, ib_block_first, ib_block_c0, ib_block_r, ib_block_nrows;
+  int ib_pivots = 0;
+  Eigen::VectorXd ib_C, ib_qr_tau;
+  Eigen::VectorXd ib_s, ib_wrow;  ///< a block's right-hand side / multipliers; each slot's residual
   Eigen::VectorXd ib_y, ib_z, ib_w;  ///< coordinates of u, of a gradient; scratch (n)
   Eigen::VectorXd ib_t;  ///< Y^T t, t the identity level's target
   Eigen::VectorXd ib_P;  ///< a packet of 8 rows being factorised, by columns (8 n)

@@ -1,0 +1,58 @@
+// Kernels of the implicit-basis replay (implicit_replay*.cpp): Y = P H_0 H_1 ...
+// kept as a permutation and reflections (Workspace::ib_*).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "workspace.hpp"
+
+namespace hqp::detail::implicit_basis {
+
+inline bool addsRank(double rho, double row_norm, double threshold) {
+  return rho > threshold * std::max(1.0, row_norm);
+}
+
+/// x <- H_p x (x in coordinates, n entries).
+inline void reflect(const Workspace& ws, int p, double* x) {
+  const int len = ws.n - p - 1;
+  const double tau = ws.ib_tau[p];
+  if (tau == 0.0) return;
+  Eigen::Map<Eigen::VectorXd> xt(x + p + 1, len);
+  const auto v = ws.ib_V.col(p).segment(p + 1, len);
+  const double s = tau * (x[p] + xt.dot(v));
+  x[p] -= s;
+  xt.noalias() -= s * v;
+}
+
+constexpr int kLanes = 8;
+using Packet = Eigen::Matrix<double, kLanes, 1>;
+
+/// The packet's rows (columns of P, kLanes wide) times H_p: s = x v, x -= tau s v^T.
+inline void reflectPacket(const Workspace& ws, int p, double* P) {
+  const double tau = ws.ib_tau[p];
+  if (tau == 0.0) return;
+  const int n = ws.n;
+  const double* v = ws.ib_V.col(p).data();
+  Packet s = Eigen::Map<const Packet>(P + p * kLanes);
+  for (int j = p + 1; j < n; ++j) s += v[j] * Eigen::Map<const Packet>(P + j * kLanes);
+  s *= tau;
+  Eigen::Map<Packet>(P + p * kLanes) -= s;
+  for (int j = p + 1; j < n; ++j) Eigen::Map<Packet>(P + j * kLanes) -= v[j] * s;
+}
+
+/// out = Y^T a with the reflections of pivots [0, np); a in variable order.
+inline void toCoordinates(const Workspace& ws, int np, const double* a, double* out) {
+  for (int c = 0; c < ws.n; ++c) out[c] = a[ws.ib_var_of_col[c]];
+  for (int p = 0; p < np; ++p) reflect(ws, p, out);
+}
+
+/// u = Y y (y is overwritten).
+inline void fromCoordinates(const Workspace& ws, int np, double* y, Eigen::VectorXd& u) {
+  for (int p = np - 1; p >= 0; --p) reflect(ws, p, y);
+  for (int c = 0; c < ws.n; ++c) u[ws.ib_var_of_col[c]] = y[c];
+}
+
+}  // namespace hqp::detail::implicit_basis
