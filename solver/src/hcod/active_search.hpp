@@ -37,9 +37,10 @@ class ActiveSearch {
   /// search goes on.
   int replayRemembered();
   /// The remembered active set, loaded in the blocks, factorised with an
-  /// implicit basis and certified (implicit_replay.cpp). True: ws.u is the
-  /// optimum and level_lambda holds every level's multipliers; false (a row
-  /// adds no rank, or a test fails): nothing but scratch was changed.
+  /// implicit basis and certified, with a few guesses (implicit_replay.cpp).
+  /// True: ws.u is the optimum, level_lambda holds every level's multipliers
+  /// and the blocks hold the certified set; false: the blocks hold the
+  /// remembered set again, ws.u = 0, nothing else but scratch was changed.
   bool replayImplicitBasis();
   /// The implicit replay's factorisation of the rows in the blocks: returns the
   /// number of rows ("slots"), -1 when one adds no rank. target_done: Y^T t of

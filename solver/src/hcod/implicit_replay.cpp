@@ -2,8 +2,8 @@
 // with Y kept as its reflections, as the equality fast path of Sec. VI does).
 //
 // Along a trajectory most steps keep the previous active set, and then every
-// block of the HCOD is full rank except the scaled-identity last level
-// (posture, velocity minimisation): all active rows together have the
+// block of the HCOD is usually full rank except the scaled-identity last
+// level (posture, velocity minimisation): all active rows together have the
 // factorisation A_act = [X 0] Y^T, X lower triangular, one reflection (or,
 // for a bound met before any reflection, one column swap) per row. Forming Y
 // explicitly, as the search needs it, costs O(n^2) per row; applying its
@@ -11,9 +11,12 @@
 // first factorised this way, the stages solved by one forward substitution
 // (eq. 31 for every block at once) and certified by the tests that end a
 // stage of the search (eq. 38-39, and the lexicographic rule of IJRR 2014),
-// each stage's multipliers by one back substitution (eq. 39). Anything else —
-// a row that adds no rank (a conflict or a duplicate), damping, a failed
-// test — leaves the work to the explicit replay (active_set_replay.cpp).
+// each stage's multipliers by one back substitution (eq. 39). A set with a
+// conflict is factorised in priority order instead
+// (implicit_replay_hierarchical.cpp). A failed test leads to a few guesses
+// (a violated row joins, a wrong-sign row leaves), each certified again;
+// after that, damping, or a hard row that adds no rank, the explicit replay
+// (active_set_replay.cpp) takes over from the remembered set.
 #include <algorithm>
 #include <cmath>
 
