@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <Eigen/Core>
+#include <Eigen/Householder>
 
 #include "workspace.hpp"
 
@@ -41,6 +42,32 @@ inline void reflectPacket(const Workspace& ws, int p, double* P) {
   s *= tau;
   Eigen::Map<Packet>(P + p * kLanes) -= s;
   for (int j = p + 1; j < n; ++j) Eigen::Map<Packet>(P + j * kLanes) -= v[j] * s;
+}
+
+/// While Y is a permutation: variable var's column moves to column `to` (the
+/// variable there takes var's old column).
+inline void moveVariableColumn(Workspace& ws, int var, int to) {
+  const int from = ws.ib_col_of_var[var];
+  const int v_here = ws.ib_var_of_col[to];
+  ws.ib_var_of_col[to] = var;
+  ws.ib_var_of_col[from] = v_here;
+  ws.ib_col_of_var[var] = to;
+  ws.ib_col_of_var[v_here] = from;
+}
+
+/// The reflection of pivot `piv` for lane q of the packet P, whose entries
+/// from piv on are in `rest` (n - piv, overwritten): H_piv maps them to
+/// (beta, 0, ...). It is applied to the packet's other lanes (lane q is zeroed
+/// first, so that it is left alone), then lane q gets beta.
+inline void reflectLaneToPivot(Workspace& ws, double* P, int q, int piv, Eigen::Ref<Eigen::VectorXd> rest) {
+  const int n = ws.n, len = n - piv;
+  auto essential = ws.ib_V.col(piv).segment(piv + 1, len - 1);
+  double tau = 0, beta = 0;
+  rest.makeHouseholder(essential, tau, beta);
+  ws.ib_tau[piv] = tau;
+  for (int j = piv; j < n; ++j) P[j * kLanes + q] = 0.0;
+  reflectPacket(ws, piv, P);
+  P[piv * kLanes + q] = beta;
 }
 
 /// out = Y^T a with the reflections of pivots [0, np); a in variable order.

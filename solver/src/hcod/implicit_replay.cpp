@@ -20,8 +20,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Householder>
-
 #include "active_search.hpp"
 #include "implicit_basis.hpp"
 #include "stopwatch.hpp"
@@ -159,11 +157,7 @@ int ActiveSearch::factorImplicit(int identity_block, bool& target_done) {
       const int c = ws_.ib_col_of_var[r.bound_var];
       // A variable bounded twice: the second row adds no rank.
       if (c < slots || !addsRank(std::abs(r.bound_coef), r.norm, opt_.rank_threshold)) return -1;
-      const int v_here = ws_.ib_var_of_col[slots];
-      ws_.ib_var_of_col[slots] = r.bound_var;
-      ws_.ib_var_of_col[c] = v_here;
-      ws_.ib_col_of_var[r.bound_var] = slots;
-      ws_.ib_col_of_var[v_here] = c;
+      moveVariableColumn(ws_, r.bound_var, slots);
       X.row(slots).head(slots).setZero();
       X(slots, slots) = r.bound_coef;
       ws_.ib_tau[slots] = 0.0;
@@ -208,15 +202,7 @@ int ActiveSearch::factorImplicit(int identity_block, bool& target_done) {
       auto rest = ws_.ib_w.head(len);
       for (int j = 0; j < len; ++j) rest[j] = P[(s_new + j) * kLanes + q];
       if (!addsRank(rest.norm(), ws_.rows[ws_.ib_slot_row[s_new]].norm, opt_.rank_threshold)) return -1;
-      auto essential = ws_.ib_V.col(s_new).segment(s_new + 1, len - 1);
-      double tau = 0, beta = 0;
-      rest.makeHouseholder(essential, tau, beta);
-      ws_.ib_tau[s_new] = tau;
-      // The packet's later rows: this row is zeroed first (its entries from
-      // the pivot on become beta, 0, ...), so that it is left alone.
-      for (int j = s_new; j < n; ++j) P[j * kLanes + q] = 0.0;
-      reflectPacket(ws_, s_new, P);
-      P[s_new * kLanes + q] = beta;
+      reflectLaneToPivot(ws_, P, q, s_new, rest);
       double* x = X.row(s_new).data();
       for (int j = 0; j <= s_new; ++j) x[j] = P[j * kLanes + q];
     }

@@ -86,23 +86,13 @@ int ActiveSearch::factorHierarchical(int identity_block) {
           ++ws_.ib_block_nrows[b];
         } else if (r.bound_var >= 0 && !reflected_any) {
           const int c_swap = ws_.ib_col_of_var[r.bound_var];  // Y is still P: e_c moves to the pivot
-          const int v_here = ws_.ib_var_of_col[piv];
-          ws_.ib_var_of_col[piv] = r.bound_var;
-          ws_.ib_var_of_col[c_swap] = v_here;
-          ws_.ib_col_of_var[r.bound_var] = piv;
-          ws_.ib_col_of_var[v_here] = c_swap;
+          moveVariableColumn(ws_, r.bound_var, piv);
           for (int l = 0; l < kLanes; ++l) std::swap(P[piv * kLanes + l], P[c_swap * kLanes + l]);
           ws_.ib_tau[piv] = 0.0;
           ws_.ib_slot_pivot[slots] = piv++;
         } else {
-          auto essential = ws_.ib_V.col(piv).segment(piv + 1, len - 1);
-          double tau = 0, beta = 0;
-          rest.makeHouseholder(essential, tau, beta);
-          ws_.ib_tau[piv] = tau;
+          reflectLaneToPivot(ws_, P, q, piv, rest);
           reflected_any = true;
-          for (int j = piv; j < n; ++j) P[j * kLanes + q] = 0.0;  // this row is left alone
-          reflectPacket(ws_, piv, P);
-          P[piv * kLanes + q] = beta;
           ws_.ib_slot_pivot[slots] = piv++;
         }
         double* x = X.row(slots).data();  // zero beyond its pivot (its block's QR reads up to the block's rank)
