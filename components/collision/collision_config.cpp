@@ -1,14 +1,23 @@
 #include "collision_config.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 namespace hqp::components {
 namespace {
+
+// std::to_string prints 6 decimals ("0.000000" for 1e-9); the shortest exact form is clearer.
+std::string number(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
 
 std::string relative_to(const std::string& file, const std::string& path) {
   if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
@@ -52,7 +61,7 @@ void load_collision_config(const std::string& path, CollisionConfig& cfg) {
     throw std::runtime_error(path + ": " + e.what());
   }
   static const std::set<std::string> known = {"urdf", "srdf", "obstacles", "free_flyer", "block_id",
-                                              "level", "d_i", "d_s", "xi", "damper_rows",
+                                              "level", "d_i", "d_s", "xi", "d_inc", "damper_rows",
                                               "max_rows_per_pair", "deadline_ms",
                                               "lease_ms", "duration_s", "comment"};
   for (const auto& [key, value] : j.items()) {
@@ -72,6 +81,7 @@ void load_collision_config(const std::string& path, CollisionConfig& cfg) {
     cfg.damper.d_i = j.value("d_i", cfg.damper.d_i);
     cfg.damper.d_s = j.value("d_s", cfg.damper.d_s);
     cfg.damper.xi = j.value("xi", cfg.damper.xi);
+    cfg.damper.d_inc = j.value("d_inc", cfg.damper.d_inc);
     if (j.contains("damper_rows")) set_damper_rows(cfg, j["damper_rows"].get<std::string>());
     if (j.contains("max_rows_per_pair")) {
       if (!j["max_rows_per_pair"].is_number_integer())
@@ -92,11 +102,18 @@ void check_collision_config(const CollisionConfig& cfg) {
   if (cfg.urdf.empty()) throw std::invalid_argument("no URDF (--urdf or \"urdf\" in --config)");
   if (cfg.block_id.empty()) throw std::invalid_argument("empty block id");
   if (cfg.level < 0 && cfg.level_name.empty()) throw std::invalid_argument("no level (--level)");
-  if (!(cfg.damper.d_s >= 0 && cfg.damper.d_s < cfg.damper.d_i)) {
-    throw std::invalid_argument("need 0 <= d_s < d_i (got d_s " + std::to_string(cfg.damper.d_s) +
-                                ", d_i " + std::to_string(cfg.damper.d_i) + ")");
+  const geometry::DamperParams& p = cfg.damper;
+  // Key names as in the file (the flags are the same with dashes: --d-s, --d-i, --d-inc).
+  if (!(std::isfinite(p.d_s) && p.d_s >= 0)) throw std::invalid_argument("d_s must be >= 0 (got " + number(p.d_s) + ")");
+  if (!(std::isfinite(p.d_i) && p.d_s < p.d_i)) {
+    throw std::invalid_argument("d_i must be > d_s (got d_i " + number(p.d_i) + ", d_s " + number(p.d_s) + ")");
   }
-  if (!(cfg.damper.xi > 0)) throw std::invalid_argument("xi must be > 0");
+  // geometry treats a d_inc below d_i as d_i; here it is an error, a typo must not silently
+  // drop the rows that cover the block lag.
+  if (!(std::isfinite(p.d_inc) && p.d_inc >= p.d_i)) {
+    throw std::invalid_argument("d_inc must be >= d_i (got d_inc " + number(p.d_inc) + ", d_i " + number(p.d_i) + ")");
+  }
+  if (!(std::isfinite(p.xi) && p.xi > 0)) throw std::invalid_argument("xi must be > 0 (got " + number(p.xi) + ")");
   if (cfg.plane.max_rows_per_pair < 1) {
     throw std::invalid_argument("max_rows_per_pair must be >= 1 (got " + std::to_string(cfg.plane.max_rows_per_pair) +
                                 ")");

@@ -8,6 +8,11 @@
 
 namespace hqp::components {
 
+// d_i + v x lag with v = 3.5 m/s, the fastest a TALOS fingertip closed on the table (unreachable
+// target, joints at their velocity bounds) and lag = 20 states at 1 kHz, the oldest block the
+// solver uses before it holds (talos_stack.json block_deadline_ms, state lag): 0.05 + 0.07.
+inline constexpr double kDefaultInclusionDistance = 0.12;
+
 struct CollisionConfig {
   std::string urdf;
   std::string srdf;        // disabled pairs; "" = check every pair of different links
@@ -16,7 +21,11 @@ struct CollisionConfig {
   std::string block_id = "self_collision";
   int level = -1;          // priority index, or -1 with level_name
   std::string level_name;  // name of the solver's level (when level == -1)
-  geometry::DamperParams damper;  // d_i, d_s [m], xi [m/s]
+  // d_i, d_s [m], xi [m/s], d_inc [m]. d_inc (inclusion distance, >= d_i): pairs closer than
+  // it get a damper row, not only those within d_i, so that the solver, acting on a block some
+  // states old, already has a row for a pair that was beyond d_i at the block's state (default:
+  // kDefaultInclusionDistance, docs/components.md).
+  geometry::DamperParams damper{0.05, 0.005, 1.0, kDefaultInclusionDistance};
   // Damper rows: true ("damper_rows": "plane", default) the supporting-plane rows of
   // geometry::fillPlaneDamperRows (one row per guest vertex near the host's plane, at most
   // plane.max_rows_per_pair per pair: "max_rows_per_pair"); false ("witness") the single J_d row
@@ -37,7 +46,8 @@ void set_damper_rows(CollisionConfig& cfg, const std::string& text);
 // Reads the keys present in `path`. Throws std::runtime_error naming the file and key.
 void load_collision_config(const std::string& path, CollisionConfig& cfg);
 
-// Throws std::invalid_argument when a setting is out of range (d_s < d_i, xi > 0, ...).
+// Throws std::invalid_argument, naming the key, when a setting is out of range
+// (0 <= d_s < d_i <= d_inc, all finite; xi > 0, ...).
 void check_collision_config(const CollisionConfig& cfg);
 
 }  // namespace hqp::components

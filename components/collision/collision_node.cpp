@@ -1,5 +1,6 @@
 #include "collision_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -80,13 +81,16 @@ void CollisionNode::work() {
     writer_.write(block);
     if (first) {
       log::info("first block published: state seq ", state.seq(), ", ", block.rows(), " row(s) of ",
-                builder_.active_pairs(), " pair(s) within d_i, ", builder_.narrow_phase_pairs(),
-                " pair(s) past the broad phase, ", ms, " ms");
+                builder_.included_pairs(), " pair(s) within d_inc (", builder_.active_pairs(), " within d_i), ",
+                builder_.narrow_phase_pairs(), " pair(s) past the broad phase, ", ms, " ms");
       first = false;
     }
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.published;
     if (ms > stats_.max_compute_ms) stats_.max_compute_ms = ms;
+    stats_.max_rows = std::max(stats_.max_rows, block.rows());
+    stats_.max_included_pairs = std::max(stats_.max_included_pairs, builder_.included_pairs());
+    stats_.max_active_pairs = std::max(stats_.max_active_pairs, builder_.active_pairs());
   }
 }
 

@@ -22,6 +22,9 @@ namespace hqp::components {
 struct CollisionStats {
   uint64_t received = 0, published = 0, superseded = 0, refused = 0;
   double max_compute_ms = 0.0;
+  // Largest block (rows) and most pairs within d_inc and d_i in one block: the cost of d_inc.
+  uint32_t max_rows = 0;
+  int max_included_pairs = 0, max_active_pairs = 0;
 };
 
 class CollisionNode : public eprosima::fastdds::dds::DataReaderListener {

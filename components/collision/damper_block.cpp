@@ -53,8 +53,10 @@ bool DamperBlockBuilder::build(const hqp_msgs::msg::RobotState& state,
                                hqp_msgs::msg::ConstraintBlock& out, std::string* why) {
   if (!layout_.from_message(state, q_, v_, why)) return false;
   geometry::forwardKinematics(model_, data_, q_);
-  // The activation margin is d_i: pairs farther apart give no row.
-  geometry::computeDistances(model_, data_, collision_, cdata_, geometry::DistanceOptions{params_.d_i});
+  // The activation margin is the inclusion distance (>= d_i): pairs farther apart give no row.
+  // The pairs between d_i and d_inc get a looser damper row, so that a solver acting on this
+  // block a few states late has a row for a pair that came within d_i meanwhile.
+  geometry::computeDistances(model_, data_, collision_, cdata_, geometry::DistanceOptions{params_.inclusion()});
   active_pairs_ = 0;
   for (int k = 0; k < cdata_.num_active; ++k) active_pairs_ += cdata_.distances[k].distance <= params_.d_i;
   int rows = 0;

@@ -1,6 +1,7 @@
 // The collision constraint block: velocity-damper rows of the collision pairs (self pairs after
-// SRDF filtering, and robot-obstacle pairs) closer than d_i, over the solver's v (cols = nv),
-// ub = +inf. Two kinds of rows (DamperRows):
+// SRDF filtering, and robot-obstacle pairs) closer than the inclusion distance d_inc >= d_i
+// (DamperParams::inclusion(); same formula, a looser bound between d_i and d_inc), over the
+// solver's v (cols = nv), ub = +inf. Two kinds of rows (DamperRows):
 //  - plane (default): geometry::fillPlaneDamperRows, one row per vertex of the guest body near
 //    the supporting plane of the host body (at most max_rows_per_pair per pair, the closest
 //    first), n^T (J_host(y) - J_guest(y)) v >= -xi (g - d_s) / (d_i - d_s), g the vertex's gap to
@@ -55,6 +56,8 @@ class DamperBlockBuilder {
   int narrow_phase_pairs() const { return cdata_.num_narrow_phase; }
   // Pairs with d <= d_i in the last build.
   int active_pairs() const { return active_pairs_; }
+  // Pairs with d <= d_inc in the last build (those with a row; active_pairs() of them within d_i).
+  int included_pairs() const { return cdata_.num_active; }
 
  private:
   void set_row_count(std::vector<std::string>& names, int rows);

@@ -28,6 +28,9 @@ const char* kUsage =
     "  --level L             priority level: an index (0 = highest) or a level name of the stack\n"
     "  --d-i M, --d-s M      influence and security distances [m] (default 0.05, 0.005)\n"
     "  --xi V                damper gain [m/s] (default 1)\n"
+    "  --d-inc M             inclusion distance [m], >= d_i: pairs closer than it get a damper\n"
+    "                        row (looser beyond d_i), for the blocks the solver uses late\n"
+    "                        (default 0.12)\n"
     "  --damper-rows plane|witness  supporting-plane rows, several per pair where the closest\n"
     "                        features are not unique (default), or one J_d row per pair\n"
     "  --max-rows-per-pair N plane rows: at most N per pair (default 4)\n"
@@ -46,6 +49,7 @@ void apply_flags(tools::CliArgs& args, CollisionConfig& cfg) {
   cfg.damper.d_i = args.number("--d-i", cfg.damper.d_i);
   cfg.damper.d_s = args.number("--d-s", cfg.damper.d_s);
   cfg.damper.xi = args.number("--xi", cfg.damper.xi);
+  cfg.damper.d_inc = args.number("--d-inc", cfg.damper.d_inc);
   if (auto v = args.value("--damper-rows")) set_damper_rows(cfg, *v);
   cfg.plane.max_rows_per_pair = args.integer("--max-rows-per-pair", cfg.plane.max_rows_per_pair);
   cfg.deadline_ms = args.number("--deadline-ms", cfg.deadline_ms);
@@ -110,7 +114,8 @@ int run(int argc, char** argv) {
           &node, fdds::StatusMask::data_available() << fdds::StatusMask::requested_deadline_missed());
       log::info("block '", cfg.block_id, "' at level ",
                 cfg.level >= 0 ? std::to_string(cfg.level) : "'" + cfg.level_name + "'", " (d_i ",
-                cfg.damper.d_i, " m, d_s ", cfg.damper.d_s, " m, xi ", cfg.damper.xi, " m/s; ",
+                cfg.damper.d_i, " m, d_s ", cfg.damper.d_s, " m, xi ", cfg.damper.xi, " m/s, rows up to d_inc ",
+                cfg.damper.d_inc, " m; ",
                 cfg.plane_rows ? "plane rows, at most " + std::to_string(cfg.plane.max_rows_per_pair) + " per pair"
                                : std::string("witness rows, one per pair"),
                 ", up to ", builder.row_capacity(), " rows) on ",
@@ -126,7 +131,9 @@ int run(int argc, char** argv) {
     node.stop();
     const CollisionStats s = node.stats();
     log::info("stopped: ", s.received, " state(s) received, ", s.published, " block(s) published, ",
-              s.superseded, " superseded, ", s.refused, " refused; max compute ", s.max_compute_ms, " ms");
+              s.superseded, " superseded, ", s.refused, " refused; max compute ", s.max_compute_ms, " ms, at most ",
+              s.max_rows, " row(s), ", s.max_included_pairs, " pair(s) within d_inc, ", s.max_active_pairs,
+              " within d_i");
     return 0;
   } catch (const std::exception& e) {
     log::error(e.what());

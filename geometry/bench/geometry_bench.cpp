@@ -93,7 +93,9 @@ void bench(const std::string& label, const std::string& urdf, const std::string&
     centerOfMassJacobian(m, d);
   });
   long narrow = 0, active = 0;
-  for (double margin : {0.02, 0.05}) {
+  // 0.12: collision's default inclusion distance d_inc (rows up to it; docs/components.md), 0.19
+  // the d_inc that would cover 20 states of lag at 7 m/s: the cost of a larger margin.
+  for (double margin : {0.02, 0.05, 0.12, 0.19}) {
     DistanceOptions opt;
     opt.margin = margin;
     narrow = active = 0;

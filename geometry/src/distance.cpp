@@ -258,7 +258,7 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
   int rows = 0;
   for (int k = 0; k < cdata.num_active && rows < capacity; ++k) {
     const PairDistance& d = cdata.distances[static_cast<size_t>(k)];
-    if (d.distance > params.d_i) continue;
+    if (d.distance > params.inclusion()) continue;
     const int i1 = collision.pairs[static_cast<size_t>(d.pair)].first;
     const int i2 = collision.pairs[static_cast<size_t>(d.pair)].second;
     const CollisionBody& b1 = collision.bodies[static_cast<size_t>(i1)];
@@ -292,9 +292,9 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
     cand.clear();
     for (int i = 0; i < nvtx; ++i) {
       const double g = m.dot(vertexW(guest, Xg, i) - p_host);
-      if (g <= params.d_i) cand.emplace_back(g, i);
+      if (g <= params.inclusion()) cand.emplace_back(g, i);
     }
-    if (cand.empty()) {  // cannot happen beyond rounding (the witness vertex has g = d <= d_i)
+    if (cand.empty()) {  // cannot happen beyond rounding (the witness vertex has g = d <= inclusion)
       A.row(rows) = d.J_d;
       lb[rows] = damperLowerBound(d, params);
       if (info) info[rows] = PlaneRowInfo{k, 0, -1};
@@ -323,7 +323,7 @@ int fillDamperRows(const CollisionData& cdata, const DamperParams& params, Eigen
   int rows = 0;
   for (int k = 0; k < cdata.num_active; ++k) {
     const PairDistance& d = cdata.distances[k];
-    if (d.distance > params.d_i) continue;
+    if (d.distance > params.inclusion()) continue;
     A.row(rows) = d.J_d;
     lb[rows] = damperLowerBound(d, params);
     if (info) info[rows] = PlaneRowInfo{k, 0, -1};

@@ -54,7 +54,7 @@ if(TARGET robot_state AND TARGET collision)
 
   add_executable(test_collision_component test_collision.cpp)
   target_link_libraries(test_collision_component PRIVATE hqp_component_test_support hqp_robot_state_layout
-                        GTest::gtest_main)
+                        hqp_collision_block GTest::gtest_main)
   target_compile_definitions(test_collision_component PRIVATE
     HQP_COLLISION_EXE="$<TARGET_FILE:collision>"
     HQP_COMPONENTS_CONFIG_DIR="${CMAKE_SOURCE_DIR}/components/config")

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "collision_config.hpp"
 #include "component_support.hpp"
 #include "expect_block_rows.hpp"
 #include "hqp/geometry/collision_model.hpp"
@@ -45,11 +46,11 @@ struct ExpectedRow {
 // its bound written from the formula.
 std::map<std::string, ExpectedRow> expected_rows(const geo::Model& model, const geo::CollisionModel& cm,
                                                  const Eigen::VectorXd& q, double d_i, double d_s, double xi,
-                                                 bool plane = true) {
+                                                 double d_inc, bool plane = true) {
   geo::Data data(model);
   geo::CollisionData cdata(model, cm);
   geo::forwardKinematics(model, data, q);
-  geo::computeDistances(model, data, cm, cdata, geo::DistanceOptions{d_i});
+  geo::computeDistances(model, data, cm, cdata, geo::DistanceOptions{d_inc});
   auto pair_name = [&](int k) {
     const auto& pair = cm.pairs[cdata.distances[k].pair];
     return cm.bodies[pair.first].name + "|" + cm.bodies[pair.second].name;
@@ -61,7 +62,7 @@ std::map<std::string, ExpectedRow> expected_rows(const geo::Model& model, const 
     Eigen::MatrixXd A(cap, model.nv);
     Eigen::VectorXd lb(cap);
     std::vector<geo::PlaneRowInfo> info(static_cast<size_t>(cap));
-    const int n = geo::fillPlaneDamperRows(model, data, cm, cdata, geo::DamperParams{d_i, d_s, xi}, options, A, lb,
+    const int n = geo::fillPlaneDamperRows(model, data, cm, cdata, geo::DamperParams{d_i, d_s, xi, d_inc}, options, A, lb,
                                            info.data());
     for (int r = 0; r < n; ++r) {
       const geo::PlaneRowInfo& in = info[r];
@@ -73,7 +74,7 @@ std::map<std::string, ExpectedRow> expected_rows(const geo::Model& model, const 
   }
   for (int k = 0; k < cdata.num_active; ++k) {
     const geo::PairDistance& d = cdata.distances[k];
-    if (d.distance > d_i) continue;
+    if (d.distance > d_inc) continue;
     rows[pair_name(k)] = ExpectedRow{d.J_d, -xi * (d.distance - d_s) / (d_i - d_s)};
   }
   return rows;
@@ -144,7 +145,7 @@ struct Graph {
 TEST(Collision, BlockRowsMatchGeometryForTheState) {
   const std::string urdf = kRobots + "/talos/talos_reduced.urdf";
   const std::string srdf_path = kRobots + "/talos/talos.srdf";
-  const double d_i = 0.05, d_s = 0.005, xi = 0.8;
+  const double d_i = 0.05, d_s = 0.005, xi = 0.8, d_inc = 0.1;
   const geo::Model model = geo::loadModel(urdf, {true});
   const geo::Srdf srdf = geo::loadSrdf(srdf_path);
   Eigen::VectorXd q = geo::groupStateConfiguration(model, srdf, "half_sitting");
@@ -164,18 +165,23 @@ TEST(Collision, BlockRowsMatchGeometryForTheState) {
         << p.x() << ", " << p.y() + 0.13 << ", " << p.z() << "]}]}\n";
   }
   Graph g(87, {"--urdf", urdf, "--srdf", srdf_path, "--free-flyer", "--level", "2", "--id", "self_collision",
-               "--d-i", "0.05", "--d-s", "0.005", "--xi", "0.8", "--obstacles", obstacles});
+               "--d-i", "0.05", "--d-s", "0.005", "--xi", "0.8", "--d-inc", "0.1", "--obstacles", obstacles});
 
   geo::CollisionModel cm = geo::loadCollisionModel(model, urdf);
   geo::removeDisabledPairs(cm, srdf);
   geo::loadObstacles(cm, obstacles);
-  const auto expected = expected_rows(model, cm, q, d_i, d_s, xi);
+  const auto expected = expected_rows(model, cm, q, d_i, d_s, xi, d_inc);
   ASSERT_GT(expected.size(), 0u) << "the test posture has no pair within d_i";
-  int obstacle_rows = 0;
-  for (const auto& [name, row] : expected) obstacle_rows += name.find("ball") != std::string::npos;
-  const size_t pairs = expected_rows(model, cm, q, d_i, d_s, xi, false).size();
-  std::printf("expected %zu plane rows of %zu pairs, %d with the obstacle\n", expected.size(), pairs, obstacle_rows);
+  int obstacle_rows = 0, beyond_d_i = 0;
+  for (const auto& [name, row] : expected) {
+    obstacle_rows += name.find("ball") != std::string::npos;
+    beyond_d_i += row.lb < -xi;  // g > d_i: a row that only --d-inc gives
+  }
+  const size_t pairs = expected_rows(model, cm, q, d_i, d_s, xi, d_inc, false).size();
+  std::printf("expected %zu plane rows of %zu pairs, %d with the obstacle, %d beyond d_i\n", expected.size(), pairs,
+              obstacle_rows, beyond_d_i);
   EXPECT_GT(expected.size(), pairs) << "no pair with several plane rows: the test does not tell plane from witness";
+  EXPECT_GT(beyond_d_i, 0) << "no row beyond d_i: the test does not check --d-inc";
 
   const hqp::components::StateLayout layout(model);
   RobotState state;
@@ -202,7 +208,10 @@ TEST(Collision, PublishesAnEmptyBlockWhenNothingIsInRange) {
   const Eigen::VectorXd q = geo::groupStateConfiguration(model, geo::loadSrdf(kRobots + "/panda/panda.srdf"), "default");
   geo::CollisionModel cm = geo::loadCollisionModel(model, urdf);
   geo::removeDisabledPairs(cm, geo::loadSrdf(kRobots + "/panda/panda.srdf"));
-  ASSERT_EQ(expected_rows(model, cm, q, 0.05, 0.005, 1.0, false).size(), 0u) << "the posture is not free";
+  hqp::components::CollisionConfig cfg;  // the file's damper settings, as the process reads them
+  hqp::components::load_collision_config(std::string(HQP_COMPONENTS_CONFIG_DIR) + "/collision_panda.json", cfg);
+  ASSERT_EQ(expected_rows(model, cm, q, cfg.damper.d_i, cfg.damper.d_s, cfg.damper.xi, cfg.damper.d_inc, false).size(), 0u)
+      << "the posture is not free up to d_inc " << cfg.damper.d_inc;
 
   const hqp::components::StateLayout layout(model);
   RobotState state;

@@ -1,12 +1,14 @@
 // collision's block builder without DDS (components/collision/damper_block.cpp): the plane rows
 // (default) and the witness rows equal geometry's, called here; each row name names one pair and
 // one guest vertex, the same in every cycle; after a warm-up over a motion, build() calls no
-// operator new; the config keys damper_rows / max_rows_per_pair.
+// operator new; the pairs up to the inclusion distance d_inc get rows, those beyond none; the
+// config keys damper_rows / max_rows_per_pair / d_inc.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -202,6 +204,70 @@ TEST(DamperBlock, BuildDoesNotAllocateAfterWarmUp) {
   }
 }
 
+// The inclusion distance (d_inc >= d_i): every pair with d <= d_inc gets a row, a pair between
+// d_i and d_inc with the same formula (looser than xi), a pair beyond d_inc none. The
+// expectation is written here from each pair's distance (geometry::computePairDistance over all
+// pairs), not from the row functions the builder calls.
+TEST(DamperBlock, PairsUpToTheInclusionDistanceGetARowAndNoneBeyond) {
+  const Talos t;
+  geo::DamperParams p{0.05, 0.005, 1.0};
+  p.d_inc = 0.12;
+  const Eigen::VectorXd q = t.posture(0.25);
+  geo::Data data(t.model);
+  geo::CollisionData cdata(t.model, t.collision);
+  geo::forwardKinematics(t.model, data, q);
+  geo::updateGeometryPlacements(data, t.collision, cdata);
+  std::map<std::string, double> within_di, between, beyond;  // pair name -> d
+  geo::PairDistance pd;
+  pd.J_d = Eigen::RowVectorXd::Zero(t.model.nv);
+  std::map<std::string, Row> witness_expected;
+  for (int k = 0; k < static_cast<int>(t.collision.pairs.size()); ++k) {
+    geo::computePairDistance(t.model, data, t.collision, cdata, k, pd);
+    const auto& pair = t.collision.pairs[static_cast<size_t>(k)];
+    const std::string name = t.collision.bodies[pair.first].name + "|" + t.collision.bodies[pair.second].name;
+    (pd.distance <= p.d_i ? within_di : pd.distance <= p.d_inc ? between : beyond)[name] = pd.distance;
+    if (pd.distance <= p.d_inc) witness_expected[name] = Row{pd.J_d, -p.xi * (pd.distance - p.d_s) / (p.d_i - p.d_s)};
+  }
+  std::printf("posture: %zu pairs within d_i, %zu between d_i and d_inc, %zu beyond\n", within_di.size(),
+              between.size(), beyond.size());
+  ASSERT_GT(within_di.size(), 0u);
+  ASSERT_GT(between.size(), 0u) << "the posture does not test d_inc";
+  ASSERT_GT(beyond.size(), 0u);
+
+  DamperRows witness;
+  witness.plane = false;
+  DamperBlockBuilder bw(t.model, t.collision, p, {"self_collision", 0, ""}, witness);
+  ConstraintBlock blk;
+  std::string why;
+  ASSERT_TRUE(bw.build(t.state(q), blk, &why)) << why;
+  // GJK runs here from other warm-start vertices than in the builder: equal to its tolerance.
+  expectBlockRows(blk, witness_expected, t.model.nv, 1e-6);
+  EXPECT_EQ(bw.active_pairs(), static_cast<int>(within_di.size()));
+  EXPECT_EQ(bw.included_pairs(), static_cast<int>(within_di.size() + between.size()));
+  for (uint32_t r = 0; r < blk.rows(); ++r) {
+    if (between.count(blk.row_names()[r])) {
+      EXPECT_LT(blk.lb()[r], -p.xi) << blk.row_names()[r] << ": not looser";
+    }
+  }
+
+  // Plane rows: each pair up to d_inc has rows, none of a vertex farther than d_inc from the
+  // host's plane (lb >= the bound of d_inc); none for the pairs beyond. (Every gap is >= d for an
+  // exact distance, but GJK's d of leg_left_5_link|leg_right_5_link at half_sitting is 21 mm more
+  // than its closest vertex pair, so the bound of d is not checked here.)
+  DamperBlockBuilder bp(t.model, t.collision, p, {"self_collision", 0, ""});
+  ASSERT_TRUE(bp.build(t.state(q), blk, &why)) << why;
+  std::set<std::string> pairs_with_rows;
+  const double lb_d_inc = -p.xi * (p.d_inc - p.d_s) / (p.d_i - p.d_s);
+  for (uint32_t r = 0; r < blk.rows(); ++r) {
+    const std::string& name = blk.row_names()[r];
+    const std::string pair = name.substr(0, name.find(':'));
+    pairs_with_rows.insert(pair);
+    ASSERT_EQ(beyond.count(pair), 0u) << name << ": a row for a pair beyond d_inc";
+    EXPECT_GE(blk.lb()[r], lb_d_inc - 1e-6) << name;
+  }
+  for (const auto& [pair, d] : between) EXPECT_EQ(pairs_with_rows.count(pair), 1u) << pair << " at " << d << " m: no row";
+}
+
 TEST(DamperBlock, ConfigKeysPickTheRows) {
   namespace c = hqp::components;
   const std::string dir = std::filesystem::temp_directory_path() / ("damper_block_" + std::to_string(::getpid()));
@@ -227,6 +293,63 @@ TEST(DamperBlock, ConfigKeysPickTheRows) {
   EXPECT_THROW(c::check_collision_config(cfg), std::invalid_argument);
   cfg.plane.max_rows_per_pair = 1;
   EXPECT_NO_THROW(c::check_collision_config(cfg));
+  std::filesystem::remove_all(dir);
+}
+
+// d_inc: its default covers the block lag beyond d_i; read from the file; out of range (below
+// d_i, not finite) refused with a message that names the key, as are d_i and d_s.
+TEST(DamperBlock, InclusionDistanceIsReadAndChecked) {
+  namespace c = hqp::components;
+  const std::string dir = std::filesystem::temp_directory_path() / ("damper_block_inc_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string f = dir + "/c.json";
+  c::CollisionConfig cfg;
+  cfg.urdf = "x.urdf";
+  cfg.level = 0;
+  EXPECT_EQ(cfg.damper.d_inc, c::kDefaultInclusionDistance);
+  EXPECT_GT(cfg.damper.d_inc, cfg.damper.d_i);
+  EXPECT_NO_THROW(c::check_collision_config(cfg));
+  std::ofstream(f) << R"({"d_i": 0.04, "d_inc": 0.2})";
+  c::load_collision_config(f, cfg);
+  EXPECT_EQ(cfg.damper.d_i, 0.04);
+  EXPECT_EQ(cfg.damper.d_inc, 0.2);
+  EXPECT_NO_THROW(c::check_collision_config(cfg));
+  cfg.damper.d_inc = cfg.damper.d_i;  // d_inc = d_i: the rows of d_i alone, allowed
+  EXPECT_NO_THROW(c::check_collision_config(cfg));
+  auto refused = [&](const std::string& key) {
+    try {
+      c::check_collision_config(cfg);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what()).find(key) != std::string::npos
+                 ? ::testing::AssertionSuccess()
+                 : ::testing::AssertionFailure() << "message does not name " << key << ": " << e.what();
+    }
+    return ::testing::AssertionFailure() << "accepted";
+  };
+  const c::CollisionConfig good = cfg;
+  cfg.damper.d_inc = 0.03;  // below d_i 0.04
+  EXPECT_TRUE(refused("d_inc"));
+  cfg.damper.d_inc = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(refused("d_inc"));
+  cfg.damper.d_inc = std::numeric_limits<double>::infinity();  // every pair, every cycle
+  EXPECT_TRUE(refused("d_inc"));
+  cfg = good;
+  cfg.damper.d_s = 0.04;  // = d_i
+  EXPECT_TRUE(refused("d_i"));
+  cfg = good;
+  cfg.damper.d_s = -0.001;
+  EXPECT_TRUE(refused("d_s"));
+  cfg = good;
+  cfg.damper.xi = 0;
+  EXPECT_TRUE(refused("xi"));
+  // In the file: a wrong type names the file (nlohmann's message names the type).
+  std::ofstream(f) << R"({"d_inc": "0.1"})";
+  try {
+    c::load_collision_config(f, cfg);
+    ADD_FAILURE() << "a string d_inc accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -1,9 +1,13 @@
 // Signed distances against analytic formulas (sphere-sphere, capsule-capsule), witness points,
 // normals, distance Jacobians by finite differences (apart, near contact, in penetration), and
-// the velocity-damper row.
+// the velocity-damper rows (also between d_i and the inclusion distance d_inc).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <random>
+#include <string>
 
 #include "hqp/geometry/collision_model.hpp"
 #include "hqp/geometry/distance.hpp"
@@ -292,4 +296,121 @@ TEST(DistancePrimitives, PlaneDamperRowsBoundTheDistanceWhereWitnessesAreNotUniq
   // joint2 turns the plate about z at x = 1: its corners at x = 1.25 and 1.55 move at 0.25 and
   // 0.55 m/rad along y; any single witness point over-estimates one of the two directions.
   EXPECT_GT(worst_witness, 0.05);
+}
+
+// The inclusion distance d_inc (DamperParams::d_inc >= d_i; docs/components.md "collision"): a
+// pair between d_i and d_inc gets the damper row of the same formula (its allowed approach speed
+// xi (d - d_s) / (d_i - d_s) > xi: looser, still a damper), a pair beyond d_inc gets none, and
+// d_inc = 0 (the default) keeps the rows of the pairs within d_i alone.
+TEST(DistancePrimitives, InclusionDistanceGivesLooserRowsUpToItAndNoneBeyond) {
+  Scene s;
+  ShapeSpec ball;
+  ball.type = ShapeType::kSphere;
+  ball.radius = 0.2;
+  // link2's sphere: centre (1.4, 0, 0.1), radius 0.1 at q = 0.
+  addObstacle(s.collision, "between", ball, pose(Eigen::Vector3d(1.4, 0.0, 0.1 + 0.3 + 0.08), Eigen::Quaterniond::Identity()));
+  addObstacle(s.collision, "beyond", ball, pose(Eigen::Vector3d(1.4, 0.3 + 0.15, 0.1), Eigen::Quaterniond::Identity()));
+  Data d(s.model);
+  CollisionData cd(s.model, s.collision);
+  forwardKinematics(s.model, d, Eigen::VectorXd::Zero(3));
+  computeDistances(s.model, d, s.collision, cd, DistanceOptions{0.2});  // both obstacles' pairs
+  // Rows of fillDamperRows / fillPlaneDamperRows with an obstacle (name -> lower bounds).
+  auto rows = [&](const DamperParams& p, bool plane) {
+    Eigen::MatrixXd A(64, s.model.nv);
+    Eigen::VectorXd lb(64);
+    std::vector<PlaneRowInfo> info(64);
+    const int n = plane ? fillPlaneDamperRows(s.model, d, s.collision, cd, p, PlaneDamperOptions{}, A, lb, info.data())
+                        : fillDamperRows(cd, p, A, lb, info.data());
+    std::map<std::string, std::vector<double>> out;
+    for (int r = 0; r < n; ++r) {
+      const PairDistance& pd = cd.distances[static_cast<size_t>(info[static_cast<size_t>(r)].distance)];
+      const CollisionPair& pair = s.collision.pairs[static_cast<size_t>(pd.pair)];
+      for (const int b : {pair.first, pair.second}) {
+        const std::string& name = s.collision.bodies[static_cast<size_t>(b)].name;
+        if (name != "between" && name != "beyond") continue;
+        out[name].push_back(lb[r]);
+        EXPECT_EQ(A.row(r), pd.J_d) << name << ": a round pair's row is its J_d";
+      }
+    }
+    return out;
+  };
+  DamperParams p;
+  p.d_i = 0.05;
+  p.d_s = 0.005;
+  p.xi = 1.0;
+  EXPECT_EQ(p.inclusion(), 0.05) << "d_inc 0: d_i";
+  EXPECT_TRUE(rows(p, false).empty()) << "both pairs are beyond d_i";
+  p.d_inc = 0.1;
+  EXPECT_EQ(p.inclusion(), 0.1);
+  for (const bool plane : {false, true}) {
+    SCOPED_TRACE(plane ? "plane rows" : "witness rows");
+    const auto got = rows(p, plane);
+    ASSERT_EQ(got.count("between"), 1u) << "no row for the pair 80 mm apart";
+    ASSERT_EQ(got.at("between").size(), 1u);
+    const double lb = got.at("between")[0];
+    EXPECT_NEAR(lb, -1.0 * (0.08 - 0.005) / (0.05 - 0.005), 1e-6);
+    EXPECT_LT(lb, -p.xi) << "looser than any row within d_i";
+    EXPECT_EQ(got.count("beyond"), 0u) << "a row for the pair 150 mm apart (d_inc 100 mm)";
+  }
+}
+
+// Plane rows with an inclusion distance: the guest vertices up to d_inc from the host's plane
+// get rows (a plate 10 mm above a parallel wall: its 4 bottom corners at 10 mm, its 4 top ones
+// at 60 mm, beyond d_i), and a plate 80 mm above the wall (between d_i and d_inc) gets the rows of
+// its bottom corners, none of its top ones (130 mm).
+TEST(DistancePrimitives, InclusionDistanceTakesThePlaneRowsOfVerticesUpToIt) {
+  auto plate_rows = [](double gap, const DamperParams& p) {
+    Scene s;
+    const int joint2 = s.model.jointId("joint2");
+    ShapeSpec plate;
+    plate.type = ShapeType::kBox;
+    plate.box_size = Eigen::Vector3d(0.3, 0.05, 0.05);
+    CollisionBody body;
+    body.name = "plate";
+    body.joint = joint2;
+    body.X_JG = pose(Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Quaterniond::Identity());
+    makeGeometry(plate, body);
+    s.collision.bodies.push_back(body);
+    const int plate_id = static_cast<int>(s.collision.bodies.size()) - 1;
+    ShapeSpec wall;
+    wall.type = ShapeType::kBox;
+    wall.box_size = Eigen::Vector3d(1.0, 0.1, 0.5);
+    // Its top face `gap` below the plate's bottom face (y = -0.025), parallel.
+    addObstacle(s.collision, "wall", wall, pose(Eigen::Vector3d(1.4, -0.025 - gap - 0.05, 0.1), Eigen::Quaterniond::Identity()));
+    Data d(s.model);
+    CollisionData cd(s.model, s.collision);
+    forwardKinematics(s.model, d, Eigen::VectorXd::Zero(s.model.nq));
+    computeDistances(s.model, d, s.collision, cd, DistanceOptions{p.inclusion()});
+    Eigen::MatrixXd A(64, s.model.nv);
+    Eigen::VectorXd lb(64);
+    std::vector<PlaneRowInfo> info(64);
+    PlaneDamperOptions options;
+    options.max_rows_per_pair = 8;
+    const int n = fillPlaneDamperRows(s.model, d, s.collision, cd, p, options, A, lb, info.data());
+    std::vector<double> gaps;  // of the plate's rows, from their bounds
+    for (int r = 0; r < n; ++r) {
+      const PlaneRowInfo& in = info[static_cast<size_t>(r)];
+      if (s.collision.pairs[static_cast<size_t>(cd.distances[static_cast<size_t>(in.distance)].pair)].first != plate_id) continue;
+      EXPECT_EQ(in.guest, 1) << "the wall's face is the larger: it carries the plane";
+      gaps.push_back(p.d_s - lb[r] * (p.d_i - p.d_s) / p.xi);
+    }
+    std::sort(gaps.begin(), gaps.end());
+    return gaps;
+  };
+  DamperParams p;  // d_i 0.05, d_s 0.005, xi 1
+  auto near = [](const std::vector<double>& gaps, std::vector<double> want) {
+    if (gaps.size() != want.size()) return false;
+    for (size_t i = 0; i < want.size(); ++i)
+      if (std::abs(gaps[i] - want[i]) > 1e-9) return false;
+    return true;
+  };
+  std::vector<double> g = plate_rows(0.01, p);
+  EXPECT_TRUE(near(g, {0.01, 0.01, 0.01, 0.01})) << "d_inc 0: the bottom corners only; " << ::testing::PrintToString(g);
+  p.d_inc = 0.1;
+  g = plate_rows(0.01, p);
+  EXPECT_TRUE(near(g, {0.01, 0.01, 0.01, 0.01, 0.06, 0.06, 0.06, 0.06})) << ::testing::PrintToString(g);
+  g = plate_rows(0.08, p);
+  EXPECT_TRUE(near(g, {0.08, 0.08, 0.08, 0.08})) << "80 mm: the bottom corners; " << ::testing::PrintToString(g);
+  p.d_inc = 0.0;
+  EXPECT_TRUE(plate_rows(0.08, p).empty()) << "80 mm with d_inc 0: beyond d_i, no row";
 }

@@ -28,9 +28,18 @@ RunFigures analyse(const std::vector<msg::RobotState>& states, const Eigen::Vect
       auto it = below.find(pair);
       if (it != below.end()) {
         f.preexisting_decrease = std::max(f.preexisting_decrease, it->second - d);
-      } else if (d < f.min_distance) {
+        continue;
+      }
+      if (d < f.min_distance) {
         f.min_distance = d;
         f.closest_pair = checker.pairName(pair);
+      }
+      if (d < f.min_table_distance) {
+        const std::string name = checker.pairName(pair);
+        if (name.find("table") != std::string::npos) {
+          f.min_table_distance = d;
+          f.closest_table_pair = name;
+        }
       }
     }
     ++f.states;

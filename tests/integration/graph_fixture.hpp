@@ -68,6 +68,10 @@ struct RunFigures {
   // Smallest distance of the pairs that were at or above d_s at the first state.
   double min_distance = 1e300;
   std::string closest_pair;
+  // The same, of the pairs with the table (obstacles_talos.json): the fingertips against it are
+  // the case of the block-lag limitation (docs/deployment.md), apart from the legs' own pairs.
+  double min_table_distance = 1e300;
+  std::string closest_table_pair;
   // Pairs already closer than d_s at the first state (talos.srdf leaves a few gripper-internal
   // pairs of one rigid body enabled: their distance cannot change): names, and by how much
   // their distance decreased at most (must stay ~0).

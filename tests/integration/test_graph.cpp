@@ -133,9 +133,10 @@ TEST(TalosGraph, UnreachableTargetConvergesToLeastError) {
   EXPECT_LT(last_second_max - last_second_min, 1e-3) << "converged";
   expectHigherLevelsHold(f, g.logs(), 1e-2);
   std::printf("unreachable: error %.4f -> %.4f m, worst increase after 2 s %.1e m, last-second spread %.1e m, "
-              "min distance %.4f m (%s), feet drift %.1e, CoM drift %.1e\n",
+              "min distance %.4f m (%s), min table distance %.4g m (%s; 1e+300: none within 0.05 m), feet drift %.1e, CoM drift %.1e\n",
               f.hand_error.front(), f.hand_error.back(), worst_increase, last_second_max - last_second_min,
-              f.min_distance, f.closest_pair.c_str(), f.feet_drift, f.com_drift);
+              f.min_distance, f.closest_pair.c_str(), f.min_table_distance, f.closest_table_pair.c_str(), f.feet_drift,
+              f.com_drift);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -76,11 +76,18 @@ bool passesBroadPhase(const CollisionModel& collision, const CollisionData& cdat
 void updateGeometryPlacements(const Data& data, const CollisionModel& collision, CollisionData& cdata);
 
 /// Velocity damper (Faverjon and Tournassoud; Kanoun et al.):
-///   J_d u >= -xi (d - d_s) / (d_i - d_s)   for pairs with d <= d_i.
+///   J_d u >= -xi (d - d_s) / (d_i - d_s)   for pairs with d <= d_inc (d_inc >= d_i).
+/// Between d_i and d_inc the same formula allows an approach faster than xi: a looser damper,
+/// still valid, inactive unless the pair closes fast. Why rows beyond d_i at all: a consumer
+/// that acts on rows computed some states ago (a loaded graph) must already have a row for a
+/// pair that was beyond d_i at that state but can reach d_s before a newer block arrives.
 struct DamperParams {
   double d_i = 0.05;   ///< influence distance, metres
   double d_s = 0.005;  ///< security distance, metres (d_s < d_i)
   double xi = 1.0;     ///< convergence gain (per unit of u's time, e.g. 1/s for velocities)
+  double d_inc = 0.0;  ///< inclusion distance, metres: pairs up to it get a row; below d_i (0): d_i
+  /// The distance up to which pairs (and plane-row guest vertices) get a row: max(d_i, d_inc).
+  double inclusion() const { return d_inc > d_i ? d_inc : d_i; }
 };
 
 /// Lower bound of the damper row for one distance: -xi (d - d_s) / (d_i - d_s).
@@ -95,7 +102,7 @@ struct PlaneRowInfo {
 };
 
 /// Fills rows A (num_active x nv, caller-sized >= rows) and lb with J_d u >= lb for the
-/// active distances with d <= d_i. Returns the number of rows written. info (optional, A.rows()
+/// active distances with d <= params.inclusion() (computeDistances' margin must be at least that). Returns the number of rows written. info (optional, A.rows()
 /// entries): what each row is (all witness rows).
 int fillDamperRows(const CollisionData& cdata, const DamperParams& params, Eigen::Ref<Eigen::MatrixXd> A,
                    Eigen::Ref<Eigen::VectorXd> lb, PlaneRowInfo* info = nullptr);
@@ -124,11 +131,12 @@ struct PlaneDamperOptions {
 /// gripper's two end vertices alternate as witness on the torso hull, and the distance went to
 /// 3 mm for d_s = 5 mm with every row satisfied).
 ///
-/// What: for each active pair with d <= d_i, the plane through the host's witness point with the
+/// What: for each active pair with d <= params.inclusion(), the plane through the host's witness point with the
 /// pair's normal supports the host body, and it stays a supporting plane when attached to the
 /// host (rigid motion). So d(q') >= min_j g_j(q') at every q', g_j the gap of guest vertex y_j
 /// to that plane (towards the guest), with equality at q (the guest's closest vertices lie on
-/// the plane). One damper row per guest vertex with g_j <= d_i (the max_rows_per_pair closest):
+/// the plane). One damper row per guest vertex with g_j <= params.inclusion() (the
+/// max_rows_per_pair closest):
 ///   n^T (J_host(y_j) - J_guest(y_j)) u >= -xi (g_j - d_s) / (d_i - d_s)   (signs as J_d: body 1 - body 2)
 /// keeps that lower bound, hence d, above d_s to first order, whichever vertex becomes closest.
 /// The host is the body with the higher-dimensional closest feature (a face against an edge), of
