@@ -8,10 +8,12 @@
 
 namespace hqp::components {
 
-// d_i + v x lag with v = 3.5 m/s, the fastest a TALOS fingertip closed on the table (unreachable
-// target, joints at their velocity bounds) and lag = 20 states at 1 kHz, the oldest block the
-// solver uses before it holds (talos_stack.json block_deadline_ms, state lag): 0.05 + 0.07.
-inline constexpr double kDefaultInclusionDistance = 0.12;
+// Default d_inc = d_i + v x lag = 0.05 + 7 m/s x 20 ms: v the fastest a TALOS fingertip closed
+// on the table (~7 mm per 1 kHz state, unreachable target, joints at their velocity bounds), lag
+// 20 states, the oldest block the solver acts on before it holds (a block lag beyond 20 states
+// is a hold; docs/deployment.md "Known limitations"). A pair farther than d_inc at a block's
+// state cannot be within d_i before a block of a state 20 states later.
+inline constexpr double kDefaultInclusionDistance = 0.19;
 
 struct CollisionConfig {
   std::string urdf;

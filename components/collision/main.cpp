@@ -30,7 +30,7 @@ const char* kUsage =
     "  --xi V                damper gain [m/s] (default 1)\n"
     "  --d-inc M             inclusion distance [m], >= d_i: pairs closer than it get a damper\n"
     "                        row (looser beyond d_i), for the blocks the solver uses late\n"
-    "                        (default 0.12)\n"
+    "                        (default 0.19)\n"
     "  --damper-rows plane|witness  supporting-plane rows, several per pair where the closest\n"
     "                        features are not unique (default), or one J_d row per pair\n"
     "  --max-rows-per-pair N plane rows: at most N per pair (default 4)\n"
