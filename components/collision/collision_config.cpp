@@ -111,7 +111,8 @@ void check_collision_config(const CollisionConfig& cfg) {
   // geometry treats a d_inc below d_i as d_i; here it is an error, a typo must not silently
   // drop the rows that cover the block lag.
   if (!(std::isfinite(p.d_inc) && p.d_inc >= p.d_i)) {
-    throw std::invalid_argument("d_inc must be >= d_i (got d_inc " + number(p.d_inc) + ", d_i " + number(p.d_i) + ")");
+    throw std::invalid_argument("d_inc must be >= d_i (got d_inc " + number(p.d_inc) + ", d_i " + number(p.d_i) +
+                                "; a larger d_i needs \"d_inc\" / --d-inc set too)");
   }
   if (!(std::isfinite(p.xi) && p.xi > 0)) throw std::invalid_argument("xi must be > 0 (got " + number(p.xi) + ")");
   if (cfg.plane.max_rows_per_pair < 1) {
