@@ -93,8 +93,8 @@ void bench(const std::string& label, const std::string& urdf, const std::string&
     centerOfMassJacobian(m, d);
   });
   long narrow = 0, active = 0;
-  // 0.12: collision's default inclusion distance d_inc (rows up to it; docs/components.md), 0.19
-  // the d_inc that would cover 20 states of lag at 7 m/s: the cost of a larger margin.
+  // 0.19: collision's default inclusion distance d_inc (rows up to it: 20 states of block lag at
+  // 7 m/s, docs/components.md), 0.12 half that lag (Panda's setting): the cost of a larger margin.
   for (double margin : {0.02, 0.05, 0.12, 0.19}) {
     DistanceOptions opt;
     opt.margin = margin;
