@@ -141,7 +141,10 @@ wait_log() {  # wait_log FILE PATTERN TIMEOUT_S
   until grep -q "$2" "$1" 2>/dev/null; do [ "$(date +%s)" -lt "$end" ] || return 1; sleep 0.1; done
 }
 t0=$(date +%s.%N) matched=1
-if wait_log "$tmp/robot_state.log" "tracking commands" 30; then
+# robot_state logs "tracking commands" at the first tracking command, or "commands resumed" when
+# the solver's first commands were holds followed by a gap past the 20 ms timeout (a slow first
+# collision block): both mean tracking commands arrive.
+if wait_log "$tmp/robot_state.log" "tracking commands\|commands resumed" 30; then
   echo "graph matched across the hosts ($mode discovery) in $(python3 -c "import time; print(f'{time.time() - $t0:.1f}')") s"
 else
   echo "FAIL: robot_state on A received no tracking command within 30 s (logs in $tmp)"
