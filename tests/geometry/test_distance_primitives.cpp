@@ -48,6 +48,27 @@ Eigen::Isometry3d pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& r) {
   return X;
 }
 
+/// A plate (0.3 x 0.05 x 0.05 box) on joint2, x in [1.25, 1.55] at q = 0, its bottom face at
+/// y = -0.025, and a wall (1.0 x 0.1 x 0.5 box) whose top face is `gap` below it, parallel.
+/// Returns the plate's body index.
+int addPlateAboveWall(Scene& s, double gap) {
+  ShapeSpec plate;
+  plate.type = ShapeType::kBox;
+  plate.box_size = Eigen::Vector3d(0.3, 0.05, 0.05);
+  CollisionBody body;
+  body.name = "plate";
+  body.joint = s.model.jointId("joint2");
+  body.X_JG = pose(Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Quaterniond::Identity());
+  makeGeometry(plate, body);
+  s.collision.bodies.push_back(body);
+  const int plate_id = static_cast<int>(s.collision.bodies.size()) - 1;
+  ShapeSpec wall;
+  wall.type = ShapeType::kBox;
+  wall.box_size = Eigen::Vector3d(1.0, 0.1, 0.5);
+  addObstacle(s.collision, "wall", wall, pose(Eigen::Vector3d(1.4, -0.025 - gap - 0.05, 0.1), Eigen::Quaterniond::Identity()));
+  return plate_id;
+}
+
 /// FD check of J_d for pair k at q.
 void checkDistanceJacobian(const Model& m, const CollisionModel& c, const Eigen::VectorXd& q, int k,
                            double tol, const std::string& where) {
@@ -218,21 +239,7 @@ TEST(DistancePrimitives, PlaneDamperRowsBoundTheDistanceWhereWitnessesAreNotUniq
   for (size_t j = 0; j < s.model.joints.size(); ++j)
     if (s.model.joints[j].name == "joint2") joint2 = static_cast<int>(j);
   ASSERT_GE(joint2, 0);
-  ShapeSpec plate;
-  plate.type = ShapeType::kBox;
-  plate.box_size = Eigen::Vector3d(0.3, 0.05, 0.05);
-  CollisionBody body;
-  body.name = "plate";
-  body.joint = joint2;
-  body.X_JG = pose(Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Quaterniond::Identity());  // x in [1.25, 1.55] at q = 0
-  makeGeometry(plate, body);
-  s.collision.bodies.push_back(body);
-  const int plate_id = static_cast<int>(s.collision.bodies.size()) - 1;
-  ShapeSpec wall;
-  wall.type = ShapeType::kBox;
-  wall.box_size = Eigen::Vector3d(1.0, 0.1, 0.5);
-  // Its top face at y = -0.035: 10 mm below the plate's bottom face (y = -0.025), parallel.
-  addObstacle(s.collision, "wall", wall, pose(Eigen::Vector3d(1.4, -0.085, 0.1), Eigen::Quaterniond::Identity()));
+  const int plate_id = addPlateAboveWall(s, 0.01);  // the wall's top face at y = -0.035
   int pair = -1;
   for (size_t k = 0; k < s.collision.pairs.size(); ++k)
     if (s.collision.pairs[k].first == plate_id) pair = static_cast<int>(k);
@@ -361,22 +368,7 @@ TEST(DistancePrimitives, InclusionDistanceGivesLooserRowsUpToItAndNoneBeyond) {
 TEST(DistancePrimitives, InclusionDistanceTakesThePlaneRowsOfVerticesUpToIt) {
   auto plate_rows = [](double gap, const DamperParams& p) {
     Scene s;
-    const int joint2 = s.model.jointId("joint2");
-    ShapeSpec plate;
-    plate.type = ShapeType::kBox;
-    plate.box_size = Eigen::Vector3d(0.3, 0.05, 0.05);
-    CollisionBody body;
-    body.name = "plate";
-    body.joint = joint2;
-    body.X_JG = pose(Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Quaterniond::Identity());
-    makeGeometry(plate, body);
-    s.collision.bodies.push_back(body);
-    const int plate_id = static_cast<int>(s.collision.bodies.size()) - 1;
-    ShapeSpec wall;
-    wall.type = ShapeType::kBox;
-    wall.box_size = Eigen::Vector3d(1.0, 0.1, 0.5);
-    // Its top face `gap` below the plate's bottom face (y = -0.025), parallel.
-    addObstacle(s.collision, "wall", wall, pose(Eigen::Vector3d(1.4, -0.025 - gap - 0.05, 0.1), Eigen::Quaterniond::Identity()));
+    const int plate_id = addPlateAboveWall(s, gap);
     Data d(s.model);
     CollisionData cd(s.model, s.collision);
     forwardKinematics(s.model, d, Eigen::VectorXd::Zero(s.model.nq));
