@@ -132,8 +132,10 @@ void Graph::startAll(const std::string& stack, std::vector<std::string> solver_a
 
 ::testing::AssertionResult Graph::waitRunning(std::chrono::milliseconds timeout) {
   const size_t c0 = commands.size(), d0 = diagnostics.size();
-  if (!commands.wait([&](const auto& v) { return v.size() > c0 + 10; }, timeout))
-    return ::testing::AssertionFailure() << "no commands from hqp_solver; " << logs();
+  // Tracking commands: the solver holds until every required block (the collision block, whose
+  // first computation takes a while) has arrived, and the tests assume a running graph.
+  if (!commands.wait([&](const auto& v) { return v.size() > c0 + 10 && v.back().mode() == msg::kTrack; }, timeout))
+    return ::testing::AssertionFailure() << "no tracking commands from hqp_solver; " << logs();
   if (!diagnostics.wait([&](const auto& v) { return v.size() > d0; }, 5s))
     return ::testing::AssertionFailure() << "no diagnostics from hqp_solver; " << logs();
   return ::testing::AssertionSuccess();

@@ -93,7 +93,7 @@ class Graph {
   void startRobotState(std::vector<std::string> extra = {});
   // The three in order, then waits until the solver answers states.
   void startAll(const std::string& stack = kConfig + "/talos_stack.json", std::vector<std::string> solver_args = {});
-  // Until a command and a diagnostics sample arrived after this call (or fails the test).
+  // Until tracking commands (not holds) and a diagnostics sample arrived after this call.
   ::testing::AssertionResult waitRunning(std::chrono::milliseconds timeout = 30s);
 
   void setHandTarget(const Eigen::Vector3d& p);
