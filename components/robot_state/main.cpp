@@ -1,7 +1,5 @@
 // robot_state: the robot's state on the DDS graph. Simulation mode integrates the commanded
 // velocity at a fixed rate; see docs/components.md (flags, config, relay mode for a real robot).
-#include <algorithm>
-#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -9,6 +7,7 @@
 #include "hqp_dds/realtime.hpp"
 #include "control_loop.hpp"
 #include "hqp/geometry/srdf.hpp"
+#include "hqp_dds/histogram.hpp"
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/qos.hpp"
 #include "hqp_dds/shutdown.hpp"
@@ -138,11 +137,7 @@ int run(int argc, char** argv) {
     if (tracked > 0) {
       // Quantiles of the applied command's age (states since the one it answers).
       auto quantile = [&](double q) {
-        const uint64_t rank = std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(q * static_cast<double>(tracked))));
-        uint64_t seen = 0;
-        for (size_t a = 0; a < stats.command_age.size(); ++a)
-          if ((seen += stats.command_age[a]) >= rank) return a;
-        return stats.command_age.size() - 1;
+        return stats::quantileBucket(stats.command_age.data(), stats.command_age.size(), tracked, q);
       };
       size_t max_age = 0;
       for (size_t a = 0; a < stats.command_age.size(); ++a)

@@ -338,18 +338,7 @@ Measurement measure(const BenchCase& c, const Method& m, const Config& cfg) {
 
   auto one = [&](const Problem& stored, bool record) {
     if (!warm) solver->reset();
-    if (rewrite && written.levels.size() != stored.levels.size()) {
-      written = stored;
-    } else if (rewrite) {
-      written.name = stored.name;
-      written.n = stored.n;
-      for (std::size_t k = 0; k < stored.levels.size(); ++k) {
-        written.levels[k].A = stored.levels[k].A;
-        written.levels[k].lb = stored.levels[k].lb;
-        written.levels[k].ub = stored.levels[k].ub;
-        written.levels[k].row_ids = stored.levels[k].row_ids;
-      }
-    }
+    if (rewrite) written = stored;  // same layout: element-wise copies into the same buffers
     const Problem& p = rewrite ? written : stored;
     const long switches = record ? involuntarySwitches() : 0;  // outside the timed region
     const long allocs = hqp::bench::allocationCount();

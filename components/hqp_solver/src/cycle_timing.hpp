@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "hqp_dds/histogram.hpp"
+
 namespace hqp::solver_node {
 
 class CycleTiming {
@@ -63,14 +65,8 @@ class CycleTiming {
   }
   // Upper edge of the bucket holding the q-quantile (1 us resolution).
   double quantile(int p, double q) const {
-    const std::uint64_t n = count_[p];
-    const std::uint64_t rank = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(q * static_cast<double>(n) + 0.999999));
-    std::uint64_t seen = 0;
-    for (std::size_t b = 0; b <= kBuckets; ++b) {
-      seen += hist_[p][b];
-      if (seen >= rank) return std::min(max_[p], static_cast<double>(b + 1));
-    }
-    return max_[p];
+    const std::size_t b = stats::quantileBucket(hist_[p].data(), hist_[p].size(), count_[p], q);
+    return std::min(max_[p], static_cast<double>(b + 1));
   }
 
   std::array<std::vector<std::uint32_t>, kCount> hist_;

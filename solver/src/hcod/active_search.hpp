@@ -73,6 +73,9 @@ class ActiveSearch {
   /// of a pre block) beyond its bounds at ws.u, among levels 0..levels-1;
   /// `levels` when there is none.
   int firstInfeasibleLevel(int levels) const;
+  /// Row g's violation at ws.u relative to 1 + |bound| (0 for own rows, which
+  /// may keep a slack): what firstInfeasibleLevel and mostViolatedRow test.
+  double heldRowViolation(int g) const;
   void clearBlocksFrom(int first_block);
   /// A stage's start: its own rows (eq. 45) and its blocks, with the guess of
   /// the time warm start (or, level warm start off, the earlier stages' hard rows dropped).

@@ -33,18 +33,19 @@ bool ActiveSearch::loadRemembered(int b, int max_level) {
   return true;
 }
 
-int ActiveSearch::firstInfeasibleLevel(int levels) const {
+double ActiveSearch::heldRowViolation(int g) const {
   // Own rows (block 2k+1) may keep a slack; rows outside the active set and
   // hard rows of pre blocks (2k) must hold: a dependent hard row is not
   // enforced by the decomposition, only by the point that activated it.
-  const double tol = opt_.feasibility_tolerance;
-  const int end = ws_.level_offset[levels];
-  for (int g = 0; g < end; ++g) {
-    const RowInfo& r = ws_.rows[g];
-    if (r.block >= 0 && r.block % 2 == 1 && r.block < 2 * ws_.levels) continue;
-    const double au = ws_.rowDot(g, ws_.u);
-    if (au < r.lb - tol * (1 + std::abs(r.lb)) || au > r.ub + tol * (1 + std::abs(r.ub))) return r.level;
-  }
+  const RowInfo& r = ws_.rows[g];
+  if (r.block >= 0 && r.block % 2 == 1 && r.block < 2 * ws_.levels) return 0.0;
+  const double au = ws_.rowDot(g, ws_.u);
+  return au < r.lb ? (r.lb - au) / (1 + std::abs(r.lb)) : (au > r.ub ? (au - r.ub) / (1 + std::abs(r.ub)) : 0.0);
+}
+
+int ActiveSearch::firstInfeasibleLevel(int levels) const {
+  for (int g = 0; g < ws_.level_offset[levels]; ++g)
+    if (heldRowViolation(g) > opt_.feasibility_tolerance) return ws_.rows[g].level;
   return levels;
 }
 
@@ -79,7 +80,7 @@ int ActiveSearch::replayRemembered() {
   }
   loaded = loaded && loadRemembered(preBlock(p), p - 1);
   ws_.t_decomposition += usSince(t0);
-  // Most steps keep a full-rank set: certified without forming Y (implicit_replay.cpp).
+  // Most steps are certified without forming Y (implicit_replay.cpp).
   if (loaded && opt_.damping == 0.0 && replayImplicitBasis()) return stages;
   const auto t_explicit = Clock::now();
   ws_.resetBasis();

@@ -28,7 +28,7 @@ inline void reflect(const Workspace& ws, int p, double* x) {
   xt.noalias() -= s * v;
 }
 
-constexpr int kLanes = 8;
+constexpr int kLanes = kEqLanes;  // one packet width for all the solver's kernels
 using Packet = Eigen::Matrix<double, kLanes, 1>;
 
 /// The packet's rows (columns of P, kLanes wide) times H_p: s = x v, x -= tau s v^T.

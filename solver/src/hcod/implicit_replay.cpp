@@ -119,15 +119,11 @@ bool ActiveSearch::replayImplicitBasis() {
 }
 
 int ActiveSearch::mostViolatedRow(int levels) const {
-  const double tol = opt_.feasibility_tolerance;
   int worst = -1;
-  double worst_v = 0.0;
+  double worst_v = opt_.feasibility_tolerance;
   for (int g = 0; g < ws_.level_offset[levels]; ++g) {
-    const RowInfo& r = ws_.rows[g];
-    if (r.block >= 0 && r.block % 2 == 1 && r.block < 2 * ws_.levels) continue;  // own rows keep their slack
-    const double au = ws_.rowDot(g, ws_.u);
-    const double v = au < r.lb ? (r.lb - au) / (1 + std::abs(r.lb)) : (au > r.ub ? (au - r.ub) / (1 + std::abs(r.ub)) : 0.0);
-    if (v > tol && v > worst_v) {
+    const double v = heldRowViolation(g);
+    if (v > worst_v) {
       worst = g;
       worst_v = v;
     }
@@ -245,8 +241,8 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block, int& release) 
   const double ftol = opt_.feasibility_tolerance;
   release = -1;
   for (int k = 0; k < p; ++k) ws_.level_lambda[k].setZero();
-  // Own rows of the other levels: exact (lambda = w = 0 up to rounding), or
-  // the set has a conflict this replay does not decompose.
+  // Own rows of the other levels: exact (lambda = w = 0 up to rounding; this
+  // factorisation has no N rows), beyond the tolerance a failed test.
   for (int s = 0; s < slots; ++s) {
     const int b = ws_.ib_slot_block[s];
     if (b % 2 == 0 || b == 2 * p) continue;

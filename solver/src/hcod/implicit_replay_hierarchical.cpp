@@ -82,23 +82,21 @@ int ActiveSearch::factorHierarchical(int identity_block) {
           // An N row: its part beyond the current rank is dropped (eq. 19).
           if (!own) return -1;  // a hard row that adds no rank: left to the explicit HCOD
           for (int j = piv; j < n; ++j) P[j * kLanes + q] = 0.0;
-          ws_.ib_slot_pivot[slots] = -1;
           ++ws_.ib_block_nrows[b];
         } else if (r.bound_var >= 0 && !reflected_any) {
           const int c_swap = ws_.ib_col_of_var[r.bound_var];  // Y is still P: e_c moves to the pivot
           moveVariableColumn(ws_, r.bound_var, piv);
           for (int l = 0; l < kLanes; ++l) std::swap(P[piv * kLanes + l], P[c_swap * kLanes + l]);
           ws_.ib_tau[piv] = 0.0;
-          ws_.ib_slot_pivot[slots] = piv++;
+          ++piv;
         } else {
           reflectLaneToPivot(ws_, P, q, piv, rest);
           reflected_any = true;
-          ws_.ib_slot_pivot[slots] = piv++;
+          ++piv;
         }
         double* x = X.row(slots).data();  // zero beyond its pivot (its block's QR reads up to the block's rank)
         for (int j = 0; j < n; ++j) x[j] = P[j * kLanes + q];
         ws_.ib_slot_row[slots] = g;
-        ws_.ib_slot_block[slots] = b;
         ++slots;
       }
     }

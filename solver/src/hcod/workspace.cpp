@@ -97,7 +97,6 @@ bool Workspace::resize(const Problem& p) {
   eq_lrow.assign(std::max(total, 1), 0);
   const int max_slots = std::max(total, n);
   ib_X.resize(max_slots, n);
-  ib_slot_pivot.resize(max_slots);
   ib_block_first.resize(2 * L + 2);
   ib_block_c0.resize(2 * L + 1);
   ib_block_r.resize(2 * L + 1);
@@ -116,7 +115,7 @@ bool Workspace::resize(const Problem& p) {
   ib_z.resize(n);
   ib_w.resize(n);
   ib_t.resize(n);
-  ib_P.resize(8 * static_cast<Eigen::Index>(n));
+  ib_P.resize(kEqLanes * static_cast<Eigen::Index>(n));
   level_lambda_valid.assign(L, 0);
   scratch_values.reserve(total + 1);
   level_lambda.resize(L);

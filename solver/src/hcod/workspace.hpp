@@ -24,7 +24,8 @@
 
 namespace hqp::detail {
 
-/// Packet width (doubles) of the equality fast path's kernels; its buffers are padded to it.
+/// Packet width (doubles) of the equality fast path's kernels (its buffers are padded to it)
+/// and of the implicit replay's row packets.
 inline constexpr int kEqLanes = 8;
 
 /// A row of a column-major matrix (inner stride = number of rows).
@@ -149,22 +150,23 @@ class Workspace {
   /// (none where ib_tau[p] is 0). Active row s of the block order
   /// ("slot" s, pivot s) then has coordinates a_s^T Y = [ib_X(s, 0..s), 0, ...]:
   /// the stacked active rows are A_act = [X 0] Y^T with X lower triangular.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ib_X;  ///< n x n
+  /// max(rows, n) x n (with N rows, the priority-order factorisation has more slots than pivots)
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ib_X;
   Eigen::MatrixXd ib_V;          ///< column p, rows p+1..n-1: essential part of H_p's vector
   Eigen::VectorXd ib_tau;  ///< 0: no reflection at that pivot
   std::vector<int> ib_var_of_col, ib_col_of_var;
-  std::vector<int> ib_slot_row, ib_slot_block;  ///< global row and block of each slot
+  std::vector<int> ib_slot_row, ib_slot_block;  ///< global row of each slot; its block (bounds-first order)
   /// Priority-order factorisation with N rows (implicit_replay_hierarchical.cpp):
-  /// pivot of each slot (-1: an N row), per block its first slot (size blocks
-  /// + 1), first column, rank and N-row count; the QR of a block with N rows
-  /// (column-major, at its first slot's offset) and its reflections' tau (by column).
-  std::vector<int> ib_slot_pivot, ib_block_first, ib_block_c0, ib_block_r, ib_block_nrows;
+  /// per block its first slot (size blocks + 1), first column, rank and N-row
+  /// count; the QR of a block with N rows (column-major, at its first slot's
+  /// offset) and its reflections' tau (by column).
+  std::vector<int> ib_block_first, ib_block_c0, ib_block_r, ib_block_nrows;
   int ib_pivots = 0;
   Eigen::VectorXd ib_C, ib_qr_tau;
   Eigen::VectorXd ib_s, ib_wrow;  ///< a block's right-hand side / multipliers; each slot's residual
   Eigen::VectorXd ib_y, ib_z, ib_w;  ///< coordinates of u, of a gradient; scratch (n)
   Eigen::VectorXd ib_t;  ///< Y^T t, t the identity level's target
-  Eigen::VectorXd ib_P;  ///< a packet of 8 rows being factorised, by columns (8 n)
+  Eigen::VectorXd ib_P;  ///< a packet of kEqLanes rows being factorised, by columns (kEqLanes n)
 
   // --- time warm start memory: pre and own rows of every level, final pre ---
   std::vector<std::vector<RememberedRow>> memory;  ///< size 2 * levels + 1
