@@ -61,18 +61,34 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
   if (equality_only && fast_equalities) return true;
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
-    // Row-major copy, then one contiguous pass per row: non-zeros and norm.
-    if (L.rows() > 0) ws.A.middleRows(ws.level_offset[k], L.rows()) = L.A;
+    // Row-major copy in the source's order: the source (column-major, often
+    // not in cache: a trajectory of stored problems) is read contiguously and
+    // the writes go to ws.A, which stays in cache from solve to solve. (Eigen's
+    // transposing assignment reads the source along its rows, one cache line
+    // per entry: measured 2 us of a 10 us warm step.) Then one contiguous pass
+    // per row: non-zeros and norm.
+    {
+      const int m = L.rows();
+      const Eigen::Index ld = ws.A.outerStride();
+      double* dst = ws.A.data() + static_cast<Eigen::Index>(ws.level_offset[k]) * ld;
+      for (int j = 0; j < ws.n; ++j) {
+        const double* col = L.A.data() + static_cast<Eigen::Index>(j) * L.A.outerStride();
+        double* d = dst + j;
+        for (int i = 0; i < m; ++i) d[i * ld] = col[i];
+      }
+    }
+    int next_var = 0;  // bounds usually come in variable order: try the next variable first
     for (int i = 0; i < L.rows(); ++i) {
       detail::RowInfo& r = ws.rows[ws.level_offset[k] + i];
       const auto a = ws.A.row(ws.level_offset[k] + i);
       const double norm2 = a.squaredNorm();
       all_finite = all_finite && std::isfinite(norm2);
       if ((a.array() != 0.0).count() == 1) {
-        int j = 0;
+        int j = next_var < ws.n && a[next_var] != 0.0 ? next_var : 0;
         while (a[j] == 0.0) ++j;
         r.bound_var = j;
         r.bound_coef = a[j];
+        next_var = j + 1;
       }
       r.norm = std::sqrt(norm2);
     }

@@ -133,21 +133,6 @@ bool Workspace::resize(const Problem& p) {
   return true;
 }
 
-double Workspace::rowDot(int gi, const Eigen::VectorXd& x) const {
-  const RowInfo& r = rows[gi];
-  if (r.bound_var >= 0) return r.bound_coef * x[r.bound_var];
-  return A.row(gi).dot(x);
-}
-
-void Workspace::addRowTo(int gi, double alpha, Eigen::VectorXd& out) const {
-  const RowInfo& r = rows[gi];
-  if (r.bound_var >= 0) {
-    out[r.bound_var] += alpha * r.bound_coef;
-    return;
-  }
-  out.noalias() += alpha * A.row(gi).transpose();
-}
-
 void Workspace::rowCoordinates(int gi, int c0, RowRef out) const {
   const RowInfo& r = rows[gi];
   const int nf = n - c0;

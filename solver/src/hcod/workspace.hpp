@@ -183,10 +183,22 @@ class Workspace {
   /// changed (the time warm start memory is then dropped).
   bool resize(const Problem& problem);
 
-  // Row access, cheap for simple bounds.
-  double rowDot(int g, const Eigen::VectorXd& x) const;
+  // Row access, cheap for simple bounds. Inline: the ratio test and the
+  // multiplier tests call them once per row and iteration.
+  double rowDot(int g, const Eigen::VectorXd& x) const {
+    const RowInfo& r = rows[g];
+    if (r.bound_var >= 0) return r.bound_coef * x[r.bound_var];
+    return A.row(g).dot(x);
+  }
   /// out += alpha * a_g^T
-  void addRowTo(int g, double alpha, Eigen::VectorXd& out) const;
+  void addRowTo(int g, double alpha, Eigen::VectorXd& out) const {
+    const RowInfo& r = rows[g];
+    if (r.bound_var >= 0) {
+      out[r.bound_var] += alpha * r.bound_coef;
+      return;
+    }
+    out.noalias() += alpha * A.row(g).transpose();
+  }
   /// out = a_g^T Y[:, c0:]
   void rowCoordinates(int g, int c0, RowRef out) const;
 };
