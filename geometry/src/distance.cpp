@@ -9,6 +9,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include "analytic_distance.hpp"
+#include "gjk_distance.hpp"
 #include "hqp/geometry/kinematics.hpp"
 
 namespace hqp::geometry {
@@ -107,6 +108,41 @@ void support(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* out) {
   out->v[0] = w.x(), out->v[1] = w.y(), out->v[2] = w.z();
 }
 
+Eigen::Vector3d supportPoint(const SupportShape& shape, const Eigen::Vector3d& dir_W) {
+  ccd_vec3_t dir, out;
+  dir.v[0] = dir_W.x(), dir.v[1] = dir_W.y(), dir.v[2] = dir_W.z();
+  support(&shape, &dir, &out);
+  return {out.v[0], out.v[1], out.v[2]};
+}
+
+/// libccd's GJK can stop far from the optimum (gjk_distance.hpp): its answer d, with witness
+/// points p1, p2 and n = (p1 - p2) / d, is only an upper bound. The plane bound
+/// min_{x in 1} n.x - max_{y in 2} n.y is a lower one; when the two are more than
+/// certify_tolerance apart, the certified GJK recomputes the distance from libccd's direction.
+void certifySeparation(const SupportShape& s1, const SupportShape& s2, CollisionData& cdata, double& d,
+                       PairDistance& out) {
+  const Eigen::Vector3d diff = out.p_W1 - out.p_W2;
+  if (!(diff.norm() > 0.0)) return;
+  const Eigen::Vector3d n = diff.normalized();
+  const double lower = n.dot(supportPoint(s1, -n)) - n.dot(supportPoint(s2, n));
+  if (d - lower <= cdata.certify_tolerance) return;
+  const detail::GjkResult g =
+      detail::gjkDistance([&](const Eigen::Vector3d& dir) { return supportPoint(s1, dir); },
+                          [&](const Eigen::Vector3d& dir) { return supportPoint(s2, dir); }, n,
+                          0.1 * cdata.certify_tolerance);
+  if (g.separated && g.distance <= d) {
+    ++cdata.num_recomputed;
+    d = g.distance;
+    out.p_W1 = g.p1;
+    out.p_W2 = g.p2;
+    return;
+  }
+  // Not certified either (touching, or no convergence): the plane bound is a distance that the
+  // shapes certainly keep; with libccd's witness points and normal (the Jacobian's direction).
+  ++cdata.num_uncertified;
+  d = std::max(0.0, std::min(d, lower));
+}
+
 }  // namespace
 
 CollisionData::CollisionData(const Model& model, const CollisionModel& collision)
@@ -166,6 +202,7 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
       // FCL's GJKSolver_libccd defaults: 1000 iterations; tolerance as fcl::distance would use.
       fcl::detail::GJKSignedDistance<double>(&s1, &support, &s2, &support, 1000, cdata.request.distance_tolerance,
                                              &d, &out.p_W1, &out.p_W2);
+      if (d > 0.0) certifySeparation(s1, s2, cdata, d, out);
     }
     out.distance = d;
     const Eigen::Vector3d diff = out.p_W1 - out.p_W2;

@@ -3,6 +3,8 @@
 // pairs when the draws produce them.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "hqp/geometry/collision_model.hpp"
 #include "hqp/geometry/distance.hpp"
 #include "hqp/geometry/kinematics.hpp"
@@ -109,7 +111,8 @@ TEST(DistanceRobots, BroadPhaseKeepsEveryPairWithinTheMargin) {
 }
 
 // Our GJK/EPA entry (FCL's libccd routine with hill-climbing support functions) gives FCL's
-// fcl::distance() result.
+// fcl::distance() result, except where our check of libccd's answer replaced it by the certified
+// GJK's: that one is smaller (see SeparationDistanceIsBoundedByVerticesAndPlane).
 TEST(DistanceRobots, NarrowPhaseMatchesFclDistance) {
   int checked = 0, penetrating = 0;
   for (const auto& files : test::shippedRobots()) {
@@ -125,11 +128,13 @@ TEST(DistanceRobots, NarrowPhaseMatchesFclDistance) {
       updateGeometryPlacements(d, r.c, fcl_cd);
       for (int p = 0; p < static_cast<int>(r.c.pairs.size()); ++p) {
         if (!passesBroadPhase(r.c, ours, p, 0.05)) continue;
+        const int recomputed = ours.num_recomputed;
         computePairDistance(r.m, d, r.c, ours, p, a);
         computePairDistance(r.m, d, r.c, fcl_cd, p, b);
         const auto& pair = r.c.pairs[p];
         const std::string where = files.name + " " + r.c.bodies[pair.first].name + " - " + r.c.bodies[pair.second].name;
-        EXPECT_NEAR(a.distance, b.distance, 1e-6) << where;
+        if (ours.num_recomputed == recomputed) EXPECT_NEAR(a.distance, b.distance, 1e-6) << where;
+        else EXPECT_LT(a.distance, b.distance) << where;
         if (std::abs(a.distance - b.distance) < 1e-6 && a.distance > 1e-4) {  // unique witnesses when apart
           EXPECT_LT((a.p_W1 - a.p_W2).norm() - a.distance, 1e-6) << where;
         }
@@ -141,6 +146,68 @@ TEST(DistanceRobots, NarrowPhaseMatchesFclDistance) {
   std::cout << "checked " << checked << " pairs, " << penetrating << " penetrating\n";
   EXPECT_GT(checked, 100);
   EXPECT_GT(penetrating, 0);
+}
+
+namespace {
+/// Vertices of a polytope body in W (hulls and boxes; empty for round shapes).
+std::vector<Eigen::Vector3d> verticesW(const CollisionBody& b, const Eigen::Isometry3d& X_WG) {
+  std::vector<Eigen::Vector3d> v;
+  if (b.shape.type == ShapeType::kConvex && b.hull_graph)
+    for (const auto& x : b.hull_graph->vertices) v.push_back(X_WG * x);
+  if (b.shape.type == ShapeType::kBox)
+    for (int i = 0; i < 8; ++i)
+      v.push_back(X_WG * Eigen::Vector3d((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5)
+                             .cwiseProduct(b.shape.box_size));
+  return v;
+}
+}  // namespace
+
+// The separation distance of two polytopes is checked by bounds that do not trust GJK: it is
+// at most the smallest vertex-to-vertex distance, and at least the separating-plane bound along
+// the returned normal (min over body 1's vertices of n.x minus max over body 2's of n.y). libccd's
+// GJK (behind fcl::distance too) breaks the upper bound at TALOS's half_sitting: 67.8 mm for
+// leg_left_5_link | leg_right_5_link, two of whose hull vertices are 46.6 mm apart; the
+// certified GJK replaces such answers (geometry/src/gjk_distance.hpp).
+TEST(DistanceRobots, SeparationDistanceIsBoundedByVerticesAndPlane) {
+  int checked = 0;
+  for (const auto& files : test::shippedRobots()) {
+    const Loaded r = loadRobot(files, kDefaultHullTolerance);
+    Data d(r.m);
+    CollisionData cd(r.m, r.c);
+    PairDistance a;
+    a.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+    const Srdf srdf = loadSrdf(files.srdf);
+    std::vector<Eigen::VectorXd> postures;
+    if (files.name == "talos") postures.push_back(groupStateConfiguration(r.m, srdf, "half_sitting"));
+    for (unsigned seed = 1; seed <= 40; ++seed) postures.push_back(randomConfiguration(r.m, 900 + seed));
+    for (const Eigen::VectorXd& q : postures) {
+      forwardKinematics(r.m, d, q);
+      updateGeometryPlacements(d, r.c, cd);
+      for (int p = 0; p < static_cast<int>(r.c.pairs.size()); ++p) {
+        if (!passesBroadPhase(r.c, cd, p, 0.1)) continue;
+        const auto& pair = r.c.pairs[p];
+        const std::vector<Eigen::Vector3d> v1 = verticesW(r.c.bodies[pair.first], cd.X_WG[pair.first]);
+        const std::vector<Eigen::Vector3d> v2 = verticesW(r.c.bodies[pair.second], cd.X_WG[pair.second]);
+        if (v1.empty() || v2.empty()) continue;
+        computePairDistance(r.m, d, r.c, cd, p, a);
+        if (a.distance <= 1e-6) continue;  // touching or penetrating: EPA's answer, not a separation
+        const std::string where = files.name + " " + r.c.bodies[pair.first].name + " - " + r.c.bodies[pair.second].name;
+        double vertex_min = std::numeric_limits<double>::infinity();
+        double low1 = std::numeric_limits<double>::infinity(), high2 = -low1;
+        for (const auto& x : v1) {
+          low1 = std::min(low1, a.n_W.dot(x));
+          for (const auto& y : v2) vertex_min = std::min(vertex_min, (x - y).norm());
+        }
+        for (const auto& y : v2) high2 = std::max(high2, a.n_W.dot(y));
+        EXPECT_LE(a.distance, vertex_min + 2e-6) << where;  // CollisionData::certify_tolerance 1e-6
+        EXPECT_GE(low1 - high2, a.distance - 2e-6) << where;
+        EXPECT_NEAR((a.p_W1 - a.p_W2).norm(), a.distance, 1e-9) << where;
+        ++checked;
+      }
+    }
+  }
+  std::cout << "checked " << checked << " separated polytope pairs\n";
+  EXPECT_GT(checked, 1000);
 }
 
 // Simplified hulls contain the exact ones: their distance is never larger, and smaller by at

@@ -46,6 +46,13 @@ struct CollisionData {
   bool use_fcl_distance = false;
   fcl::DistanceRequestd request;            ///< its distance_tolerance is also used when false
   fcl::DistanceResultd result;
+  /// libccd's separated answers are checked against the separating-plane bound along their
+  /// normal (their support points along -n on body 1 and n on body 2); where that bound is more
+  /// than certify_tolerance below the distance, a certified GJK (gjk_distance.hpp) replaces the
+  /// answer. Counts since construction (or since the caller last reset them):
+  int num_recomputed = 0;    ///< libccd answers replaced by the certified GJK
+  int num_uncertified = 0;   ///< neither certified: the smaller, conservative bound was used
+  double certify_tolerance = 1e-6;  ///< metres
 };
 
 struct DistanceOptions {
