@@ -49,6 +49,19 @@ GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vec
   ns = 1;
   Eigen::Vector3d v = s[0].w;
   double mu[4] = {1, 0, 0, 0};
+  // The answer at the current simplex: distance ||v||, witness points from the barycentric
+  // coordinates of v applied to the support points of A and B.
+  auto finish = [&](double distance, bool separated) {
+    out.separated = separated;
+    out.distance = distance;
+    out.p1.setZero();
+    out.p2.setZero();
+    for (int i = 0; i < ns; ++i) {
+      out.p1 += mu[i] * s[i].a;
+      out.p2 += mu[i] * s[i].b;
+    }
+    return out;
+  };
   for (int it = 0; it < max_iterations; ++it) {
     out.iterations = it + 1;
     const double vn = v.norm();
@@ -57,17 +70,7 @@ GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vec
     addSupport(v, x);
     const double lower = v.dot(x.w) / vn;  // A - B lies in {y : v.y >= v.w}: distance >= lower
     out.gap = vn - lower;
-    if (out.gap <= tolerance) {
-      out.separated = lower > 0.0;
-      out.distance = vn;
-      out.p1.setZero();
-      out.p2.setZero();
-      for (int i = 0; i < ns; ++i) {
-        out.p1 += mu[i] * s[i].a;
-        out.p2 += mu[i] * s[i].b;
-      }
-      return out;
-    }
+    if (out.gap <= tolerance) return finish(vn, lower > 0.0);
     if (ns == 4) return out;  // the origin is inside the tetrahedron (no face was closer)
     s[ns++] = x;
     // Closest point of conv(s) to the origin: over every face, the affine minimum-norm point
@@ -119,7 +122,7 @@ GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vec
         for (int j = 0; j < k; ++j) best_mu[idx[j]] = lam[j];
       }
     }
-    if (best_mask == 0) return out;  // every face degenerate: give up (caller keeps libccd's answer)
+    if (best_mask == 0) return out;  // every face degenerate: not certified (the caller falls back)
     // Keep the vertices of the closest face.
     int m = 0;
     Eigen::Vector3d vnew = Eigen::Vector3d::Zero();
@@ -139,15 +142,7 @@ GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vec
       Vertex y;
       addSupport(v, y);
       out.gap = vn2 - v.dot(y.w) / vn2;
-      out.separated = out.gap <= tolerance && v.dot(y.w) > 0.0;
-      out.distance = vn2;
-      out.p1.setZero();
-      out.p2.setZero();
-      for (int i = 0; i < ns; ++i) {
-        out.p1 += mu[i] * s[i].a;
-        out.p2 += mu[i] * s[i].b;
-      }
-      return out;
+      return finish(vn2, out.gap <= tolerance && v.dot(y.w) > 0.0);
     }
     v = vnew;
   }
