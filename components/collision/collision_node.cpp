@@ -85,8 +85,16 @@ void CollisionNode::work() {
                 builder_.narrow_phase_pairs(), " pair(s) past the broad phase, ", ms, " ms");
       first = false;
     }
+    if (builder_.uncertified_distances() > 0 && !uncertified_logged_) {
+      // A distance the narrow phase could not certify: the conservative plane bound was used.
+      uncertified_logged_ = true;
+      log::warn("state seq ", state.seq(), ": a pair's distance could not be certified (libccd and the "
+                "certified GJK disagree); its separating-plane lower bound is used");
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.published;
+    stats_.recomputed_distances = builder_.recomputed_distances();
+    stats_.uncertified_distances = builder_.uncertified_distances();
     if (ms > stats_.max_compute_ms) stats_.max_compute_ms = ms;
     stats_.max_rows = std::max(stats_.max_rows, block.rows());
     stats_.max_included_pairs = std::max(stats_.max_included_pairs, builder_.included_pairs());

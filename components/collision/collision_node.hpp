@@ -25,6 +25,7 @@ struct CollisionStats {
   // Largest block (rows) and most pairs within d_inc and d_i in one block: the cost of d_inc.
   uint32_t max_rows = 0;
   int max_included_pairs = 0, max_active_pairs = 0;
+  int recomputed_distances = 0, uncertified_distances = 0;  // geometry::CollisionData's counts
 };
 
 class CollisionNode : public eprosima::fastdds::dds::DataReaderListener {
@@ -52,6 +53,7 @@ class CollisionNode : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<bool> stalled_{false};
   std::thread worker_;
   CollisionStats stats_;  // under mutex_
+  bool uncertified_logged_ = false;  // worker thread only
 };
 
 }  // namespace hqp::components

@@ -133,7 +133,8 @@ int run(int argc, char** argv) {
     log::info("stopped: ", s.received, " state(s) received, ", s.published, " block(s) published, ",
               s.superseded, " superseded, ", s.refused, " refused; max compute ", s.max_compute_ms, " ms, at most ",
               s.max_rows, " row(s), ", s.max_included_pairs, " pair(s) within d_inc, ", s.max_active_pairs,
-              " within d_i");
+              " within d_i; ", s.recomputed_distances, " distance(s) recomputed by the certified GJK, ",
+              s.uncertified_distances, " uncertified");
     return 0;
   } catch (const std::exception& e) {
     log::error(e.what());
