@@ -2,6 +2,7 @@
 # solver and geometry libraries and are added once their folders exist.
 set(HQP_DDS_PROFILES_FILE ${CMAKE_CURRENT_SOURCE_DIR}/config/dds_profiles.xml)
 
+add_subdirectory(cli)
 add_subdirectory(common)
 add_subdirectory(tools)
 

@@ -3,11 +3,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
+
+#include "hqp_cli/parse.hpp"
 
 namespace hqp::components {
 namespace {
@@ -28,16 +31,9 @@ std::string relative_to(const std::string& file, const std::string& path) {
 
 void set_level(CollisionConfig& cfg, const std::string& text) {
   if (text.empty()) throw std::invalid_argument("empty level");
-  size_t used = 0;
-  int index = -1;
-  try {
-    index = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == text.size()) {
-    if (index < 0) throw std::invalid_argument("level index must be >= 0: " + text);
-    cfg.level = index;
+  if (const std::optional<int> index = cli::parse_int(text)) {
+    if (*index < 0) throw std::invalid_argument("level index must be >= 0: " + text);
+    cfg.level = *index;
     cfg.level_name.clear();
   } else {
     cfg.level = -1;

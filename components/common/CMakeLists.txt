@@ -15,6 +15,6 @@ add_library(hqp_dds_common STATIC
   src/registry.cpp
   src/realtime.cpp)
 target_include_directories(hqp_dds_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hqp_dds_common PUBLIC hqp_idl fastrtps fastcdr PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(hqp_dds_common PUBLIC hqp_idl hqp_cli fastrtps fastcdr PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(hqp_dds_common PRIVATE
   HQP_DEFAULT_PROFILES_FILE="${HQP_DDS_PROFILES_FILE}")

@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "hqp_cli/parse.hpp"
 #include "paper_runner.hpp"
 
 namespace {
@@ -42,7 +43,7 @@ int main(int argc, char** argv) {
       if (a == "--scenario") scenario_file = value();
       else if (a == "--out") out_dir = value();
       else if (a == "--solver") opt.mode = hqp::paper::solverModeFromString(value());
-      else if (a == "--steps") opt.steps = std::stoi(value());
+      else if (a == "--steps") opt.steps = hqp::cli::integer_arg("", value());
       else if (a == "--stage-costs") opt.stage_costs = true;
       else if (a == "--equality-costs") opt.equality_costs = true;
       else if (a == "--quiet") quiet = true;

@@ -6,4 +6,4 @@ target_include_directories(hqp_run_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hqp_run_check PUBLIC hqp_geometry)
 
 add_executable(hqp-run-summary hqp_run_summary.cpp)
-target_link_libraries(hqp-run-summary PRIVATE hqp_run_check nlohmann_json::nlohmann_json)
+target_link_libraries(hqp-run-summary PRIVATE hqp_run_check hqp_cli nlohmann_json::nlohmann_json)

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hqp_cli/parse.hpp"
 #include "run_check.hpp"
 
 namespace {
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
       else if (a == "--hand-frame") hand_frame = value();
       else if (a == "--hand-task") hand_task = value();
       else if (a == "--feet") feet = split(value());
-      else if (a == "--d-s") d_s = std::stod(value());
+      else if (a == "--d-s") d_s = hqp::cli::number_arg(a, value());
       else if (a == "--json") json_out = value();
       else throw std::invalid_argument("unknown argument " + a);
     }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "hqp_cli/parse.hpp"
+
 namespace hqp::tools {
 
 class CliArgs {
@@ -36,23 +38,12 @@ class CliArgs {
   double number(const std::string& name, double fallback, const std::string& alias = "") {
     auto v = value(name, alias);
     if (!v) return fallback;
-    size_t used = 0;
-    double d = std::stod(*v, &used);
-    if (used != v->size()) throw std::invalid_argument("bad number for " + name + ": " + *v);
-    return d;
+    return hqp::cli::number_arg(name, *v);
   }
   int integer(const std::string& name, int fallback, const std::string& alias = "") {
     auto v = value(name, alias);
     if (!v) return fallback;
-    size_t used = 0;
-    int i = 0;
-    try {
-      i = std::stoi(*v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != v->size()) throw std::invalid_argument("bad integer for " + name + ": " + *v);
-    return i;
+    return hqp::cli::integer_arg(name, *v);
   }
   // Removes --name (or alias) and says whether it was there.
   bool flag(const std::string& name, const std::string& alias = "") {

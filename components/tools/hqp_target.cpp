@@ -34,9 +34,7 @@ std::vector<double> numbers(const std::string& list, const std::string& flag) {
   std::vector<double> out;
   std::stringstream in(list);
   for (std::string item; std::getline(in, item, ',');) {
-    size_t used = 0;
-    out.push_back(std::stod(item, &used));
-    if (used != item.size()) throw std::invalid_argument("bad number in " + flag + ": " + item);
+    out.push_back(hqp::cli::number_arg(flag, item));
   }
   return out;
 }

@@ -1,6 +1,9 @@
 // hqp-model: inspect what the controller sees of a robot (summary, placements, Jacobians, CoM,
 // pair distances with their Jacobians). Exits 1 with a message on error, 2 on bad usage.
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -30,6 +33,19 @@ const char* kUsage =
     "       within --margin (default 0.05 m; --pairs all: every enabled pair, or the named ones).\n"
     "  --hull-tolerance: mesh hull simplification, mm (default 2; 0: exact convex hulls).\n"
     "  --json: JSON output (otherwise text).\n";
+
+/// A finite number spanning the whole text, else exit 2 naming the flag (std::stod alone
+/// aborted the tool on "--margin x" and read "0.1x" as 0.1).
+double numberOrExit(const std::string& flag, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
+    std::cerr << "hqp-model: " << flag << ": expected a number, got '" << text << "'\n";
+    std::exit(2);
+  }
+  return v;
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -88,10 +104,10 @@ int main(int argc, char** argv) {
     else if (a == "--q") q_arg = value();
     else if (a == "--frames") frames_arg = value();
     else if (a == "--pairs") pairs_arg = value();
-    else if (a == "--margin") margin = std::stod(value());
+    else if (a == "--margin") margin = numberOrExit(a, value());
     else if (a == "--obstacles") obstacles = value();
     else if (a == "--package-dir") copt.package_dirs.push_back(value());
-    else if (a == "--hull-tolerance") copt.hull_tolerance = 1e-3 * std::stod(value());
+    else if (a == "--hull-tolerance") copt.hull_tolerance = 1e-3 * numberOrExit(a, value());
     else if (a == "--json") as_json = true;
     else { std::cerr << "hqp-model: unknown option '" << a << "'\n" << kUsage; return 2; }
   }
@@ -153,7 +169,7 @@ int main(int argc, char** argv) {
         throw std::runtime_error("--q has " + std::to_string(items.size()) + " values, the model needs nq = " +
                                  std::to_string(m.nq));
       q.resize(m.nq);
-      for (int i = 0; i < m.nq; ++i) q[i] = std::stod(items[i]);
+      for (int i = 0; i < m.nq; ++i) q[i] = numberOrExit("--q value " + std::to_string(i), items[i]);
     } else {
       if (srdf_path.empty()) throw std::runtime_error("--q '" + q_arg + "' names a group_state: give --srdf");
       q = groupStateConfiguration(m, srdf, q_arg);

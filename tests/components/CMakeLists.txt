@@ -34,6 +34,10 @@ add_test(NAME dds_hqp_topic
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hqp_topic.sh
                  $<TARGET_FILE:hqp-topic> $<TARGET_FILE:hqp-test-pub>)
 
+# Runs every tool with a malformed number; each must stop at its arguments (exit 2).
+add_test(NAME tools_bad_number_flags
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_number_flags.sh ${CMAKE_BINARY_DIR}/bin)
+
 set_tests_properties(dds_common dds_roundtrip dds_liveliness dds_hqp_topic PROPERTIES
   ENVIRONMENT "${HQP_DDS_TEST_ENV}" LABELS dds)
 set_tests_properties(dds_roundtrip dds_liveliness dds_hqp_topic PROPERTIES TIMEOUT 120)

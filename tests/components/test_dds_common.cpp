@@ -7,6 +7,7 @@
 #include <fastdds/rtps/transport/UDPTransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include "hqp_cli/parse.hpp"
 #include "hqp_dds/json.hpp"
 #include "hqp_dds/participant.hpp"
 #include "hqp_dds/qos.hpp"
@@ -67,6 +68,24 @@ TEST(Realtime, FlagsAreTakenOutAndChecked) {
   std::vector<std::string> missing{"--rt-priority"};
   EXPECT_THROW(parse_realtime_flags(missing), std::invalid_argument);
   EXPECT_TRUE(apply_realtime({}));  // nothing asked: nothing changed, nothing refused
+}
+
+TEST(Cli, NumbersSpanTheWholeTextAndAreFinite) {
+  using namespace hqp::cli;
+  EXPECT_EQ(parse_double("0.5"), 0.5);
+  EXPECT_EQ(parse_double("-1e-3"), -1e-3);
+  for (const char* bad : {"", "x", "0.5m", " 1", "1 ", "nan", "inf", "1e999", "--1"})
+    EXPECT_FALSE(parse_double(bad).has_value()) << bad;
+  EXPECT_EQ(parse_int("-42"), -42);
+  for (const char* bad : {"", "1.5", "1e3", "5x", " 7", "2147483648"})
+    EXPECT_FALSE(parse_int(bad).has_value()) << bad;
+  try {
+    number_arg("--margin", "x");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--margin: expected a number, got 'x'");
+  }
+  EXPECT_THROW(integer_arg("--steps", "1.5"), std::invalid_argument);
 }
 
 TEST(Profile, EveryProfileKeepsUdpOnLoopback) {

@@ -5,8 +5,10 @@
 
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
+#include "hqp_cli/parse.hpp"
 #include "hqp_dds/log.hpp"
 
 namespace hqp::dds {
@@ -18,18 +20,12 @@ RealtimeOptions parse_realtime_flags(std::vector<std::string>& args) {
     if (args[i] == "--rt-priority") {
       if (i + 1 >= args.size()) throw std::invalid_argument("--rt-priority needs a value (1..99)");
       const std::string& v = args[++i];
-      size_t used = 0;
-      int p = 0;
-      try {
-        p = std::stoi(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
+      const std::optional<int> p = cli::parse_int(v);
       const int lo = sched_get_priority_min(SCHED_FIFO), hi = sched_get_priority_max(SCHED_FIFO);
-      if (used != v.size() || p < lo || p > hi)
-        throw std::invalid_argument("--rt-priority " + v + ": expected an integer in " + std::to_string(lo) + ".." +
-                                    std::to_string(hi));
-      o.priority = p;
+      if (!p || *p < lo || *p > hi)
+        throw std::invalid_argument("--rt-priority: expected an integer in " + std::to_string(lo) + ".." +
+                                    std::to_string(hi) + ", got '" + v + "'");
+      o.priority = *p;
     } else if (args[i] == "--mlockall") {
       o.lock_memory = true;
     } else {

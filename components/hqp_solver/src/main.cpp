@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "hqp_cli/parse.hpp"
 #include "hqp_controller/controller.hpp"
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/options.hpp"
@@ -50,9 +51,9 @@ Args parse(const std::vector<std::string>& rest) {
     };
     if (s == "--stack") a.stack = value();
     else if (s == "--mode") a.mode = value();
-    else if (s == "--sync-timeout-ms") a.sync_timeout_ms = std::stod(value());
-    else if (s == "--deadline-ms") a.deadline_ms = std::stod(value());
-    else if (s == "--lease-ms") a.lease_ms = std::stod(value());
+    else if (s == "--sync-timeout-ms") a.sync_timeout_ms = hqp::cli::number_arg(s, value());
+    else if (s == "--deadline-ms") a.deadline_ms = hqp::cli::number_arg(s, value());
+    else if (s == "--lease-ms") a.lease_ms = hqp::cli::number_arg(s, value());
     else if (s == "--cold") a.cold = true;
     else if (s == "--check") a.check = true;
     else if (s == "--help" || s == "-h") a.help = true;

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Every tool refuses a malformed number in a flag with its usage-error status (2; hqp-solve's
+# documented 1) and a message naming the flag and the text (std::stod alone aborted hqp-model
+# and printed "stod" elsewhere). Each tool stops at its arguments, before any DDS participant
+# or file is opened.
+# usage: test_bad_number_flags.sh BIN_DIR
+set -uo pipefail
+BIN=$1
+failures=0
+check() {  # check RC FLAG TEXT TOOL ARGS...
+  local want=$1 flag=$2 text=$3
+  shift 3
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [[ $rc -ne $want ]]; then
+    echo "FAIL: $* exited $rc (expected $want): $out" >&2
+    failures=$((failures + 1))
+  elif ! grep -qF -- "$flag" <<< "$out" || ! grep -qF -- "$text" <<< "$out"; then
+    echo "FAIL: $* did not name $flag and '$text': $out" >&2
+    failures=$((failures + 1))
+  else
+    echo "ok: $(head -1 <<< "$out")"
+  fi
+}
+check 2 --deadline-ms abc "$BIN/hqp_solver" --deadline-ms abc
+check 2 --sync-timeout-ms 5x "$BIN/hqp_solver" --sync-timeout-ms 5x
+check 2 --d-s 0.005m "$BIN/hqp-run-summary" --d-s 0.005m
+check 2 --steps 1e3 "$BIN/hqp-paper" --steps 1e3
+check 2 --margin x "$BIN/hqp-model" --margin x
+check 2 --hull-tolerance nan "$BIN/hqp-model" --hull-tolerance nan
+check 2 --position a "$BIN/hqp-target" --task hand --position 1,a,3
+check 2 --rt-priority 5x "$BIN/robot_state" --rt-priority 5x
+check 1 --repeat x "$BIN/hqp-solve" --repeat x
+exit $((failures > 0))
