@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -196,17 +198,44 @@ int main(int argc, char** argv) {
   std::string dir = HQP_GEOMETRY_ROBOTS_DIR;
   int iterations = 2000;
   bool do_profile = false;
+  const char* usage =
+      "usage: hqp-geometry-bench [ROBOTS_DIR] [--iterations N] [--hull-tolerance MM] [--tolerance GJK_TOL] [--fcl] "
+      "[--indep] [--profile]\n";
+  // A flag's value: a finite number spanning the whole text, else exit 2 naming the flag.
+  auto number = [&](int& i, double min) {
+    const char* flag = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "hqp-geometry-bench: %s needs a value\n%s", flag, usage);
+      std::exit(2);
+    }
+    const char* text = argv[++i];
+    char* end = nullptr;
+    const double v = std::strtod(text, &end);
+    if (*text == '\0' || *end != '\0' || !std::isfinite(v) || v < min) {
+      std::fprintf(stderr, "hqp-geometry-bench: %s: expected a number >= %g, got '%s'\n", flag, min, text);
+      std::exit(2);
+    }
+    return v;
+  };
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc) iterations = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--profile")) do_profile = true;
+    if (!std::strcmp(argv[i], "--iterations")) {
+      const double v = number(i, 1);
+      if (v != std::floor(v) || v > 1e9) {
+        std::fprintf(stderr, "hqp-geometry-bench: --iterations: expected an integer >= 1, got '%s'\n", argv[i]);
+        return 2;
+      }
+      iterations = static_cast<int>(v);
+    } else if (!std::strcmp(argv[i], "--profile")) do_profile = true;
     else if (!std::strcmp(argv[i], "--fcl")) g_use_fcl = true;
     else if (!std::strcmp(argv[i], "--indep")) g_indep = true;
-    else if (!std::strcmp(argv[i], "--tolerance") && i + 1 < argc) g_tolerance = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--hull-tolerance") && i + 1 < argc)
-      g_collision_options.hull_tolerance = 1e-3 * std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--tolerance")) g_tolerance = number(i, 0);
+    else if (!std::strcmp(argv[i], "--hull-tolerance")) g_collision_options.hull_tolerance = 1e-3 * number(i, 0);
     else if (!std::strcmp(argv[i], "--help")) {
-      std::printf("usage: hqp-geometry-bench [ROBOTS_DIR] [--iterations N] [--hull-tolerance MM] [--tolerance GJK_TOL] [--fcl] [--indep] [--profile]\n");
+      std::printf("%s", usage);
       return 0;
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "hqp-geometry-bench: unknown option '%s'\n%s", argv[i], usage);
+      return 2;
     } else dir = argv[i];
   }
   try {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -512,6 +513,19 @@ int main(int argc, char** argv) {
   Config cfg;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    // Whole-string numbers ("5x" is refused, not read as 5); std::sto* throw on the rest.
+    auto wholeInt = [](const std::string& t) {
+      size_t used = 0;
+      const int v = std::stoi(t, &used);
+      if (used != t.size()) throw std::invalid_argument(t);
+      return v;
+    };
+    auto wholeDouble = [](const std::string& t) {
+      size_t used = 0;
+      const double v = std::stod(t, &used);
+      if (used != t.size() || !std::isfinite(v)) throw std::invalid_argument(t);
+      return v;
+    };
     auto value = [&]() -> std::string {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "hqp-bench: %s needs a value (see --help)\n", a.c_str());
@@ -523,14 +537,14 @@ int main(int argc, char** argv) {
       if (a == "--help" || a == "-h") {
         std::fputs(kUsage, stdout);
         return 0;
-      } else if (a == "--cpu") cfg.cpu = std::stoi(value());
-      else if (a == "--repeat") cfg.repeat = std::stoi(value());
-      else if (a == "--max-seconds") cfg.max_seconds = std::stod(value());
+      } else if (a == "--cpu") cfg.cpu = wholeInt(value());
+      else if (a == "--repeat") cfg.repeat = wholeInt(value());
+      else if (a == "--max-seconds") cfg.max_seconds = wholeDouble(value());
       else if (a == "--filter") cfg.filters = splitList(value());
       else if (a == "--methods") cfg.method_filters = splitList(value());
       else if (a == "--file") cfg.files.push_back(value());
       else if (a == "--no-builtin") cfg.builtin = false;
-      else if (a == "--steps") cfg.steps = std::stoi(value());
+      else if (a == "--steps") cfg.steps = wholeInt(value());
       else if (a == "--no-multipliers") cfg.multipliers = false;
       else if (a == "--multipliers") cfg.multipliers = true;
       else if (a == "--keep-going") cfg.keep_going = true;
@@ -541,7 +555,7 @@ int main(int argc, char** argv) {
         return 2;
       }
     } catch (const std::exception&) {
-      std::fprintf(stderr, "hqp-bench: bad value for %s (see --help)\n", a.c_str());
+      std::fprintf(stderr, "hqp-bench: bad value for %s: '%s' (see --help)\n", a.c_str(), argv[i]);
       return 2;
     }
   }

@@ -32,4 +32,6 @@ check 2 --hull-tolerance nan "$BIN/hqp-model" --hull-tolerance nan
 check 2 --position a "$BIN/hqp-target" --task hand --position 1,a,3
 check 2 --rt-priority 5x "$BIN/robot_state" --rt-priority 5x
 check 1 --repeat x "$BIN/hqp-solve" --repeat x
+check 2 --repeat 5x "$BIN/hqp-bench" --repeat 5x
+check 2 --iterations x "$BIN/hqp-geometry-bench" --iterations x
 exit $((failures > 0))
