@@ -88,8 +88,8 @@ void CollisionNode::work() {
     if (builder_.uncertified_distances() > 0 && !uncertified_logged_) {
       // A distance the narrow phase could not certify: the conservative plane bound was used.
       uncertified_logged_ = true;
-      log::warn("state seq ", state.seq(), ": a pair's distance could not be certified (libccd and the "
-                "certified GJK disagree); its separating-plane lower bound is used");
+      log::warn("state seq ", state.seq(), ": a pair's distance could not be certified by GJK/EPA; a "
+                "conservative bound is used (geometry/README.md, Narrow phase check)");
     }
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.published;

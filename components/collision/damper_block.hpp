@@ -59,7 +59,7 @@ class DamperBlockBuilder {
   // Pairs with d <= d_inc in the last build (those with a row; active_pairs() of them within d_i).
   int included_pairs() const { return cdata_.num_active; }
   // Since construction: separated distances whose libccd answer failed its plane-bound check and
-  // were recomputed by the certified GJK, and those left uncertified (the plane bound was used).
+  // were recomputed by the certified GJK, and distances left uncertified (a conservative bound).
   int recomputed_distances() const { return cdata_.num_recomputed; }
   int uncertified_distances() const { return cdata_.num_uncertified; }
 

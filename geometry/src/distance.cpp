@@ -9,6 +9,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include "analytic_distance.hpp"
+#include "epa_penetration.hpp"
 #include "gjk_distance.hpp"
 #include "hqp/geometry/kinematics.hpp"
 
@@ -143,6 +144,39 @@ void certifySeparation(const SupportShape& s1, const SupportShape& s2, Collision
   d = std::max(0.0, std::min(d, lower));
 }
 
+/// The shapes overlap (libccd's GJK found the origin in A - B): our GJK's tetrahedron around the
+/// origin, then EPA, both certified. d = -depth, witness points the deepest points (p1 - p2 =
+/// depth n). Returns true when it set out.n_W itself: an uncertified depth is the overlap along
+/// a direction (an upper bound, conservative for the damper), whose support points are not
+/// aligned with it. Touching within tolerance (no tetrahedron): d = 0, the caller's normal.
+bool penetration(const SupportShape& s1, const SupportShape& s2, CollisionData& cdata, double& d,
+                 PairDistance& out) {
+  auto sup1 = [&](const Eigen::Vector3d& dir) { return supportPoint(s1, dir); };
+  auto sup2 = [&](const Eigen::Vector3d& dir) { return supportPoint(s2, dir); };
+  const Eigen::Vector3d c = s1.p - s2.p;
+  const double tol = 0.1 * cdata.certify_tolerance;
+  const detail::GjkResult g = detail::gjkDistance(sup1, sup2, c.norm() > 0 ? Eigen::Vector3d(c) : Eigen::Vector3d::UnitX(), tol);
+  if (g.separated) {  // libccd called it an overlap; certified apart (grazing contact)
+    d = g.distance;
+    out.p_W1 = g.p1;
+    out.p_W2 = g.p2;
+    return false;
+  }
+  detail::GjkVertex tetrahedron[4] = {g.simplex[0], g.simplex[1], g.simplex[2], g.simplex[3]};
+  int ns = g.simplex_size;
+  if (ns < 4 && !detail::completeTetrahedron(sup1, sup2, tetrahedron, ns, tol)) {
+    d = 0.0;  // A - B is flat around the origin: the shapes touch
+    return false;
+  }
+  const detail::EpaResult e = detail::epaPenetration(sup1, sup2, tetrahedron, tol);
+  if (!e.certified) ++cdata.num_uncertified;
+  d = -e.depth;
+  out.p_W1 = e.p1;
+  out.p_W2 = e.p2;
+  out.n_W = -e.n;  // from 2 to 1: A leaves B along -n
+  return true;
+}
+
 }  // namespace
 
 CollisionData::CollisionData(const Model& model, const CollisionModel& collision)
@@ -190,6 +224,7 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
                                            h2, out.p_W1, out.p_W2, out.n_W);
   } else {
     double d = 0.0;
+    bool n_set = false;  // out.n_W already set (a penetration whose witness points are not along it)
     if (cdata.use_fcl_distance) {
       cdata.result.clear();
       d = fcl::distance(b1.geometry.get(), fcl::Transform3d(cdata.X_WG[i1].matrix()), b2.geometry.get(),
@@ -200,13 +235,18 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
       SupportShape s1{&b1, cdata.X_WG[i1].linear(), cdata.X_WG[i1].translation(), &cdata.support_seed[i1]};
       SupportShape s2{&b2, cdata.X_WG[i2].linear(), cdata.X_WG[i2].translation(), &cdata.support_seed[i2]};
       // FCL's GJKSolver_libccd defaults: 1000 iterations; tolerance as fcl::distance would use.
-      fcl::detail::GJKSignedDistance<double>(&s1, &support, &s2, &support, 1000, cdata.request.distance_tolerance,
-                                             &d, &out.p_W1, &out.p_W2);
+      // libccd's GJK only (GJKDistance: -1 when the shapes overlap); its EPA, behind
+      // GJKSignedDistance, can abort the process (epa_penetration.hpp): overlaps go to ours.
+      fcl::detail::GJKDistance<double>(&s1, &support, &s2, &support, 1000, cdata.request.distance_tolerance, &d,
+                                       &out.p_W1, &out.p_W2);
       if (d > 0.0) certifySeparation(s1, s2, cdata, d, out);
+      else n_set = penetration(s1, s2, cdata, d, out);
     }
     out.distance = d;
     const Eigen::Vector3d diff = out.p_W1 - out.p_W2;
-    if (std::abs(d) > 1e-9 && diff.norm() > 1e-12) {
+    if (n_set) {
+      // the penetration's normal, as computed
+    } else if (std::abs(d) > 1e-9 && diff.norm() > 1e-12) {
       out.n_W = (diff / d).normalized();  // from 2 to 1, both apart (d > 0) and in penetration (d < 0)
     } else {  // touching: fall back to the line between the bounding-sphere centres
       const Eigen::Vector3d c = cdata.p_WS[i1] - cdata.p_WS[i2];

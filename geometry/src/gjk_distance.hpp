@@ -21,12 +21,21 @@
 
 namespace hqp::geometry::detail {
 
+/// A point w = a - b of the Minkowski difference A - B, with its support points a on A, b on B.
+struct GjkVertex {
+  Eigen::Vector3d w, a, b;
+};
+
 struct GjkResult {
   bool separated = false;  ///< false: the origin is (within tolerance) in A - B, or no convergence
   double distance = 0.0;
   double gap = 0.0;  ///< certified: distance - gap <= true distance <= distance
   Eigen::Vector3d p1 = Eigen::Vector3d::Zero(), p2 = Eigen::Vector3d::Zero();  ///< witness points on A, B
   int iterations = 0;
+  /// The last simplex: with 4 vertices and !separated, a tetrahedron that contains the origin
+  /// (the shapes overlap: the start of EPA, epa_penetration.hpp).
+  GjkVertex simplex[4];
+  int simplex_size = 0;
 };
 
 /// supportA(d) / supportB(d): a point of A / B extreme along d (in W). `dir0`: a first guess of
@@ -34,12 +43,10 @@ struct GjkResult {
 template <typename SupportA, typename SupportB>
 GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vector3d& dir0, double tolerance,
                       int max_iterations = 128) {
-  struct Vertex {
-    Eigen::Vector3d w, a, b;  // w = a - b
-  };
-  Vertex s[4];
-  int ns = 0;
+  using Vertex = GjkVertex;
   GjkResult out;
+  Vertex* s = out.simplex;
+  int& ns = out.simplex_size;
   auto addSupport = [&](const Eigen::Vector3d& dir_BA, Vertex& x) {
     x.a = supportA(Eigen::Vector3d(-dir_BA));
     x.b = supportB(dir_BA);

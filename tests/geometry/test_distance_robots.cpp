@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <random>
 
 #include "hqp/geometry/collision_model.hpp"
 #include "hqp/geometry/distance.hpp"
@@ -208,6 +209,69 @@ TEST(DistanceRobots, SeparationDistanceIsBoundedByVerticesAndPlane) {
   }
   std::cout << "checked " << checked << " separated polytope pairs\n";
   EXPECT_GT(checked, 1000);
+}
+
+// Penetration depths (our EPA, geometry/src/epa_penetration.hpp) checked against the overlap
+// of the two polytopes along a direction (max over body 2's vertices of m.y minus min over body
+// 1's of m.x: how far body 1 must move along m): along the returned normal it equals the depth,
+// and along 200 other directions it is never smaller. Panda's primitive model with a free-flyer
+// at randomConfiguration(1147) aborted the process in libccd's EPA (panda_link2 - panda_hand_0,
+// an assertion that Debian's libfcl keeps): every pair there is computed too.
+TEST(DistanceRobots, PenetrationDepthIsTheSmallestOverlap) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gauss;
+  std::vector<Eigen::Vector3d> dirs(200);
+  for (auto& m : dirs) m = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+  int checked = 0, computed_1147 = 0;
+  std::vector<test::RobotFiles> robots = test::shippedRobots();
+  for (const auto& files : test::shippedRobots()) {
+    if (files.name != "panda_collision") continue;
+    robots.push_back(files);
+    robots.back().name = "panda_collision_ff";
+    robots.back().free_flyer = true;
+  }
+  for (const auto& files : robots) {
+    const Loaded r = loadRobot(files, kDefaultHullTolerance);
+    Data d(r.m);
+    CollisionData cd(r.m, r.c);
+    PairDistance a;
+    a.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+    std::vector<unsigned> seeds;
+    for (unsigned seed = 1; seed <= 40; ++seed) seeds.push_back(1000 + seed);
+    if (files.name == "panda_collision_ff") seeds = {1147};
+    for (unsigned seed : seeds) {
+      forwardKinematics(r.m, d, randomConfiguration(r.m, seed));
+      updateGeometryPlacements(d, r.c, cd);
+      for (int p = 0; p < static_cast<int>(r.c.pairs.size()); ++p) {
+        if (!passesBroadPhase(r.c, cd, p, 0.0)) continue;
+        computePairDistance(r.m, d, r.c, cd, p, a);
+        computed_1147 += seed == 1147;
+        if (a.distance >= -1e-6) continue;
+        const auto& pair = r.c.pairs[p];
+        const std::vector<Eigen::Vector3d> v1 = verticesW(r.c.bodies[pair.first], cd.X_WG[pair.first]);
+        const std::vector<Eigen::Vector3d> v2 = verticesW(r.c.bodies[pair.second], cd.X_WG[pair.second]);
+        if (v1.empty() || v2.empty()) continue;
+        auto overlap = [&](const Eigen::Vector3d& m) {
+          double low1 = std::numeric_limits<double>::infinity(), high2 = -low1;
+          for (const auto& x : v1) low1 = std::min(low1, m.dot(x));
+          for (const auto& y : v2) high2 = std::max(high2, m.dot(y));
+          return high2 - low1;
+        };
+        const std::string where = files.name + " seed " + std::to_string(seed) + " " +
+                                  r.c.bodies[pair.first].name + " - " + r.c.bodies[pair.second].name;
+        const double depth = -a.distance;
+        EXPECT_NEAR(overlap(a.n_W), depth, 2e-6) << where;
+        double smallest = std::numeric_limits<double>::infinity();
+        for (const auto& m : dirs) smallest = std::min(smallest, overlap(m));
+        EXPECT_LE(depth, smallest + 2e-6) << where;
+        ++checked;
+      }
+    }
+  }
+  std::cout << "checked " << checked << " penetrating polytope pairs; " << computed_1147
+            << " pairs computed at Panda primitives' seed 1147\n";
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(computed_1147, 0);
 }
 
 // Simplified hulls contain the exact ones: their distance is never larger, and smaller by at

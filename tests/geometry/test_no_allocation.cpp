@@ -32,9 +32,9 @@ TEST(NoAllocation, KinematicsLoop) {
   EXPECT_GT(hqp::test::operatorNewCount() - before, 0);
 }
 
-// The self-collision pass calls no operator new while no pair penetrates: TALOS at half_sitting.
-// (Counts operator new only; libccd's EPA, run only for penetrating pairs, mallocs its polytope.
-// Through fcl::distance, Convex::findExtremeVertex allocated a vector at every support call.)
+// The self-collision pass calls no operator new: TALOS at half_sitting (no pair penetrates; see
+// SelfCollisionPassWithPenetration below). (Counts operator new only. Through fcl::distance,
+// Convex::findExtremeVertex allocated a vector at every support call.)
 TEST(NoAllocation, SelfCollisionPassWithoutPenetration) {
   const std::string dir = test::robotsDir() + "/talos/";
   const Model m = loadModel(dir + "talos_reduced.urdf", {true});
@@ -66,4 +66,33 @@ TEST(NoAllocation, SelfCollisionPassWithoutPenetration) {
   }
   EXPECT_EQ(hqp::test::operatorNewCount() - before_rows, 0);
   EXPECT_GT(rows, 0);
+}
+
+// Penetrating pairs too: the EPA is ours (fixed-size polytope, geometry/src/epa_penetration.hpp),
+// libccd's (which malloc'ed its polytope, and can abort) is not called. TALOS at random postures,
+// many of them with legs through each other.
+TEST(NoAllocation, SelfCollisionPassWithPenetration) {
+  const std::string dir = test::robotsDir() + "/talos/";
+  const Model m = loadModel(dir + "talos_reduced.urdf", {true});
+  CollisionModel c = loadCollisionModel(m, dir + "talos_reduced.urdf");
+  removeDisabledPairs(c, loadSrdf(dir + "talos.srdf"));
+  Data d(m);
+  CollisionData cd(m, c);
+  std::vector<Eigen::VectorXd> postures;
+  for (unsigned seed = 1; seed <= 30; ++seed) postures.push_back(randomConfiguration(m, 1000 + seed));
+  DistanceOptions opt;
+  opt.margin = 0.05;
+  for (const auto& q : postures) {  // warm-up: support seeds, nothing else to size
+    forwardKinematics(m, d, q);
+    computeDistances(m, d, c, cd, opt);
+  }
+  int penetrating = 0;
+  const long before = hqp::test::operatorNewCount();
+  for (const auto& q : postures) {
+    forwardKinematics(m, d, q);
+    const int n = computeDistances(m, d, c, cd, opt);
+    for (int k = 0; k < n; ++k) penetrating += cd.distances[k].distance < 0.0;
+  }
+  EXPECT_EQ(hqp::test::operatorNewCount() - before, 0);
+  EXPECT_GT(penetrating, 10);
 }

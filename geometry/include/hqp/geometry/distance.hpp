@@ -39,10 +39,12 @@ struct CollisionData {
   std::vector<int> support_seed;            ///< per body: last extreme hull vertex (warm start)
   Eigen::Matrix3Xd J_tmp;                   ///< scratch, 3 x nv
   std::vector<std::pair<double, int>> plane_candidates;  ///< scratch of fillPlaneDamperRows (reserved)
-  /// Narrow phase: false (default) runs FCL's libccd GJK/EPA (fcl::detail::GJKSignedDistance,
-  /// the routine behind fcl::distance with GST_LIBCCD and signed distance) with our own support
-  /// functions: hill climbing on the hull's vertex graph from the last extreme vertex, without
-  /// allocation. true calls fcl::distance() with `request` (for comparison).
+  /// Narrow phase: false (default) runs FCL's libccd GJK (fcl::detail::GJKDistance, the GJK
+  /// behind fcl::distance with GST_LIBCCD) with our own support functions (hill climbing on the
+  /// hull's vertex graph from the last extreme vertex, without allocation); its separated answers
+  /// are checked (below), and overlapping shapes go to our certified GJK + EPA
+  /// (geometry/src/epa_penetration.hpp: libccd's EPA can abort the process). true calls
+  /// fcl::distance() with `request` (for comparison only: it runs libccd's EPA).
   bool use_fcl_distance = false;
   fcl::DistanceRequestd request;            ///< its distance_tolerance is also used when false
   fcl::DistanceResultd result;
@@ -62,8 +64,8 @@ struct DistanceOptions {
 /// For every pair of collision.pairs with signed distance <= options.margin, fills
 /// cdata.distances[0 .. num_active) (distance, witness points, normal, J_d). Far pairs are
 /// rejected before FCL runs by passesBroadPhase(). Precondition: forwardKinematics(q).
-/// Returns num_active. Does not allocate while no pair penetrates (test_no_allocation); libccd's
-/// EPA, run for penetrating pairs, mallocs its polytope (and use_fcl_distance allocates).
+/// Returns num_active. Does not allocate, in penetration too (test_no_allocation; use_fcl_distance
+/// allocates).
 int computeDistances(const Model& model, const Data& data, const CollisionModel& collision,
                      CollisionData& cdata, const DistanceOptions& options = {});
 
