@@ -155,7 +155,8 @@ bool penetration(const SupportShape& s1, const SupportShape& s2, CollisionData& 
   auto sup2 = [&](const Eigen::Vector3d& dir) { return supportPoint(s2, dir); };
   const Eigen::Vector3d c = s1.p - s2.p;
   const double tol = 0.1 * cdata.certify_tolerance;
-  const detail::GjkResult g = detail::gjkDistance(sup1, sup2, c.norm() > 0 ? Eigen::Vector3d(c) : Eigen::Vector3d::UnitX(), tol);
+  const Eigen::Vector3d dir0 = c.norm() > 0 ? Eigen::Vector3d(c) : Eigen::Vector3d::UnitX();
+  const detail::GjkResult g = detail::gjkDistance(sup1, sup2, dir0, tol);
   if (g.separated) {  // libccd called it an overlap; certified apart (grazing contact)
     d = g.distance;
     out.p_W1 = g.p1;
@@ -224,7 +225,7 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
                                            h2, out.p_W1, out.p_W2, out.n_W);
   } else {
     double d = 0.0;
-    bool n_set = false;  // out.n_W already set (a penetration whose witness points are not along it)
+    bool n_set = false;  // penetration() set out.n_W (EPA's normal, or its bound's direction)
     if (cdata.use_fcl_distance) {
       cdata.result.clear();
       d = fcl::distance(b1.geometry.get(), fcl::Transform3d(cdata.X_WG[i1].matrix()), b2.geometry.get(),
@@ -244,11 +245,9 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
     }
     out.distance = d;
     const Eigen::Vector3d diff = out.p_W1 - out.p_W2;
-    if (n_set) {
-      // the penetration's normal, as computed
-    } else if (std::abs(d) > 1e-9 && diff.norm() > 1e-12) {
+    if (!n_set && std::abs(d) > 1e-9 && diff.norm() > 1e-12) {
       out.n_W = (diff / d).normalized();  // from 2 to 1, both apart (d > 0) and in penetration (d < 0)
-    } else {  // touching: fall back to the line between the bounding-sphere centres
+    } else if (!n_set) {  // touching: fall back to the line between the bounding-sphere centres
       const Eigen::Vector3d c = cdata.p_WS[i1] - cdata.p_WS[i2];
       out.n_W = c.norm() > 1e-12 ? Eigen::Vector3d(c.normalized()) : Eigen::Vector3d::UnitZ();
     }
