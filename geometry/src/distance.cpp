@@ -120,13 +120,15 @@ Eigen::Vector3d supportPoint(const SupportShape& shape, const Eigen::Vector3d& d
 /// points p1, p2 and n = (p1 - p2) / d, is only an upper bound. The plane bound
 /// min_{x in 1} n.x - max_{y in 2} n.y is a lower one; when the two are more than
 /// certify_tolerance apart, the certified GJK recomputes the distance from libccd's direction.
-void certifySeparation(const SupportShape& s1, const SupportShape& s2, CollisionData& cdata, double& d,
+/// Returns false when that GJK finds the shapes overlapping (libccd called a penetration
+/// "0.1 um apart", with a plane bound of -0.24 m, on iCub's hulls): the caller runs the EPA.
+bool certifySeparation(const SupportShape& s1, const SupportShape& s2, CollisionData& cdata, double& d,
                        PairDistance& out) {
   const Eigen::Vector3d diff = out.p_W1 - out.p_W2;
-  if (!(diff.norm() > 0.0)) return;
+  if (!(diff.norm() > 0.0)) return true;
   const Eigen::Vector3d n = diff.normalized();
   const double lower = n.dot(supportPoint(s1, -n)) - n.dot(supportPoint(s2, n));
-  if (d - lower <= cdata.certify_tolerance) return;
+  if (d - lower <= cdata.certify_tolerance) return true;
   const detail::GjkResult g =
       detail::gjkDistance([&](const Eigen::Vector3d& dir) { return supportPoint(s1, dir); },
                           [&](const Eigen::Vector3d& dir) { return supportPoint(s2, dir); }, n,
@@ -136,12 +138,17 @@ void certifySeparation(const SupportShape& s1, const SupportShape& s2, Collision
     d = g.distance;
     out.p_W1 = g.p1;
     out.p_W2 = g.p2;
-    return;
+    return true;
   }
-  // Not certified either (touching, or no convergence): the plane bound is a distance that the
-  // shapes certainly keep; with libccd's witness points and normal (the Jacobian's direction).
+  if (g.overlap) {
+    ++cdata.num_recomputed;
+    return false;
+  }
+  // Not certified either (no convergence): the plane bound is a distance that the shapes
+  // certainly keep; with libccd's witness points and normal (the Jacobian's direction).
   ++cdata.num_uncertified;
   d = std::max(0.0, std::min(d, lower));
+  return true;
 }
 
 /// The shapes overlap (libccd's GJK found the origin in A - B): our GJK's tetrahedron around the
@@ -240,8 +247,7 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
       // GJKSignedDistance, can abort the process (epa_penetration.hpp): overlaps go to ours.
       fcl::detail::GJKDistance<double>(&s1, &support, &s2, &support, 1000, cdata.request.distance_tolerance, &d,
                                        &out.p_W1, &out.p_W2);
-      if (d > 0.0) certifySeparation(s1, s2, cdata, d, out);
-      else n_set = penetration(s1, s2, cdata, d, out);
+      if (!(d > 0.0 && certifySeparation(s1, s2, cdata, d, out))) n_set = penetration(s1, s2, cdata, d, out);
     }
     out.distance = d;
     const Eigen::Vector3d diff = out.p_W1 - out.p_W2;

@@ -27,7 +27,8 @@ struct GjkVertex {
 };
 
 struct GjkResult {
-  bool separated = false;  ///< false: the origin is (within tolerance) in A - B, or no convergence
+  bool separated = false;  ///< certified apart; false: overlap (below) or no convergence
+  bool overlap = false;    ///< the origin is (within tolerance) in A - B: touching or penetrating
   double distance = 0.0;
   double gap = 0.0;  ///< certified: distance - gap <= true distance <= distance
   Eigen::Vector3d p1 = Eigen::Vector3d::Zero(), p2 = Eigen::Vector3d::Zero();  ///< witness points on A, B
@@ -72,13 +73,19 @@ GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vec
   for (int it = 0; it < max_iterations; ++it) {
     out.iterations = it + 1;
     const double vn = v.norm();
-    if (vn <= tolerance) return out;  // touching or penetrating: not this routine's case
+    if (vn <= tolerance) {  // touching or penetrating: not this routine's case (EPA's)
+      out.overlap = true;
+      return out;
+    }
     Vertex x;
     addSupport(v, x);
     const double lower = v.dot(x.w) / vn;  // A - B lies in {y : v.y >= v.w}: distance >= lower
     out.gap = vn - lower;
     if (out.gap <= tolerance) return finish(vn, lower > 0.0);
-    if (ns == 4) return out;  // the origin is inside the tetrahedron (no face was closer)
+    if (ns == 4) {  // the origin is inside the tetrahedron (no face was closer)
+      out.overlap = true;
+      return out;
+    }
     s[ns++] = x;
     // Closest point of conv(s) to the origin: over every face, the affine minimum-norm point
     // whose barycentric coordinates are all positive; the smallest of them.
@@ -145,7 +152,10 @@ GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vec
       // No progress (rounding): certify the closest point as it is.
       v = vnew;
       const double vn2 = v.norm();
-      if (vn2 <= tolerance) return out;
+      if (vn2 <= tolerance) {
+        out.overlap = true;
+        return out;
+      }
       Vertex y;
       addSupport(v, y);
       out.gap = vn2 - v.dot(y.w) / vn2;

@@ -165,7 +165,8 @@ std::vector<Eigen::Vector3d> verticesW(const CollisionBody& b, const Eigen::Isom
 
 // The separation distance of two polytopes is checked by bounds that do not trust GJK: it is
 // at most the smallest vertex-to-vertex distance, and at least the separating-plane bound along
-// the returned normal (min over body 1's vertices of n.x minus max over body 2's of n.y). libccd's
+// the returned normal (min over body 1's vertices of n.x minus max over body 2's of n.y), touching
+// pairs (|d| <= 1 um) included. libccd's
 // GJK (behind fcl::distance too) breaks the upper bound at TALOS's half_sitting: 67.8 mm for
 // leg_left_5_link | leg_right_5_link, two of whose hull vertices are 46.6 mm apart; the
 // certified GJK replaces such answers (geometry/src/gjk_distance.hpp).
@@ -180,6 +181,9 @@ TEST(DistanceRobots, SeparationDistanceIsBoundedByVerticesAndPlane) {
     const Srdf srdf = loadSrdf(files.srdf);
     std::vector<Eigen::VectorXd> postures;
     if (files.name == "talos") postures.push_back(groupStateConfiguration(r.m, srdf, "half_sitting"));
+    // iCub with its free-flyer at seed 457: libccd puts r_lower_leg - r_ankle_1 "0.1 um apart"
+    // (plane bound along its normal -0.24 m); they overlap by 36 mm.
+    if (files.name == "icub") postures.push_back(randomConfiguration(r.m, 457));
     for (unsigned seed = 1; seed <= 40; ++seed) postures.push_back(randomConfiguration(r.m, 900 + seed));
     for (const Eigen::VectorXd& q : postures) {
       forwardKinematics(r.m, d, q);
@@ -191,7 +195,7 @@ TEST(DistanceRobots, SeparationDistanceIsBoundedByVerticesAndPlane) {
         const std::vector<Eigen::Vector3d> v2 = verticesW(r.c.bodies[pair.second], cd.X_WG[pair.second]);
         if (v1.empty() || v2.empty()) continue;
         computePairDistance(r.m, d, r.c, cd, p, a);
-        if (a.distance <= 1e-6) continue;  // touching or penetrating: EPA's answer, not a separation
+        if (a.distance < -1e-6) continue;  // penetrating: PenetrationDepthIsTheSmallestOverlap
         const std::string where = files.name + " " + r.c.bodies[pair.first].name + " - " + r.c.bodies[pair.second].name;
         double vertex_min = std::numeric_limits<double>::infinity();
         double low1 = std::numeric_limits<double>::infinity(), high2 = -low1;
@@ -202,7 +206,7 @@ TEST(DistanceRobots, SeparationDistanceIsBoundedByVerticesAndPlane) {
         for (const auto& y : v2) high2 = std::max(high2, a.n_W.dot(y));
         EXPECT_LE(a.distance, vertex_min + 2e-6) << where;  // CollisionData::certify_tolerance 1e-6
         EXPECT_GE(low1 - high2, a.distance - 2e-6) << where;
-        EXPECT_NEAR((a.p_W1 - a.p_W2).norm(), a.distance, 1e-9) << where;
+        if (a.distance > 1e-6) EXPECT_NEAR((a.p_W1 - a.p_W2).norm(), a.distance, 1e-9) << where;
         ++checked;
       }
     }
