@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
+#include <string>
 #include <utility>
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -70,7 +72,14 @@ void CollisionNode::work() {
     }
     const auto t0 = std::chrono::steady_clock::now();
     std::string why;
-    const bool ok = builder_.build(state, block, &why);
+    bool ok = false;
+    try {
+      ok = builder_.build(state, block, &why);
+    } catch (const std::exception& e) {
+      // A failure inside the distance computation must not end the process (an exception
+      // leaving this thread would terminate it): the state is refused, the next one is tried.
+      why = std::string("block computation failed: ") + e.what();
+    }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!ok) {
       std::lock_guard<std::mutex> lock(mutex_);
