@@ -258,9 +258,9 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
       out.n_W = c.norm() > 1e-12 ? Eigen::Vector3d(c.normalized()) : Eigen::Vector3d::UnitZ();
     }
   }
-  pointJacobian(model, data, b1.joint, out.p_W1, cdata.J_tmp, 1.0, false);
-  pointJacobian(model, data, b2.joint, out.p_W2, cdata.J_tmp, -1.0, true);
-  out.J_d.noalias() = out.n_W.transpose() * cdata.J_tmp;
+  out.J_d.setZero();
+  addPointJacobianAlong(model, data, b1.joint, out.p_W1, out.n_W, 1.0, out.J_d);
+  addPointJacobianAlong(model, data, b2.joint, out.p_W2, out.n_W, -1.0, out.J_d);
 }
 
 bool passesBroadPhase(const CollisionModel& collision, const CollisionData& cdata, int pair, double margin) {
@@ -302,11 +302,25 @@ int vertexCount(const CollisionBody& b) {
   return b.shape.type == ShapeType::kBox ? 8 : 0;
 }
 
-Eigen::Vector3d vertexW(const CollisionBody& b, const Eigen::Isometry3d& X_WG, int i) {
-  if (b.shape.type == ShapeType::kConvex) return X_WG * b.hull_graph->vertices[static_cast<size_t>(i)];
+/// Vertex i of a polytope body in its frame G.
+Eigen::Vector3d vertexG(const CollisionBody& b, int i) {
+  if (b.shape.type == ShapeType::kConvex) return b.hull_graph->vertices[static_cast<size_t>(i)];
   const Eigen::Vector3d c((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5);
-  return X_WG * Eigen::Vector3d(c.cwiseProduct(b.shape.box_size));
+  return c.cwiseProduct(b.shape.box_size);
 }
+
+Eigen::Vector3d vertexW(const CollisionBody& b, const Eigen::Isometry3d& X_WG, int i) { return X_WG * vertexG(b, i); }
+
+/// The plane m.x = m.p seen from b's frame: m.(X_WG v) - m.p = m_G.v - h for a vertex v in G, one
+/// dot per vertex instead of a transform (the vertex scans below are most of the plane rows'
+/// cost: TALOS's hulls have 100-360 vertices).
+struct PlaneInG {
+  Eigen::Vector3d m_G;
+  double h;
+  PlaneInG(const Eigen::Isometry3d& X_WG, const Eigen::Vector3d& m, const Eigen::Vector3d& p)
+      : m_G(X_WG.linear().transpose() * m), h(m.dot(p - X_WG.translation())) {}
+  double offset(const Eigen::Vector3d& v_G) const { return m_G.dot(v_G) - h; }
+};
 
 /// b's closest feature: its vertices within tol of the plane through p with normal m (b on the
 /// side m.x >= m.p). size: 1 vertex, 2 edge, 3 or more face (1 for a round body); extent: the
@@ -319,13 +333,12 @@ Feature closestFeature(const CollisionBody& b, const Eigen::Isometry3d& X_WG, co
                        const Eigen::Vector3d& p, double tol) {
   const int nvtx = vertexCount(b);
   if (nvtx == 0) return {};
-  const double h = m.dot(p);
+  const PlaneInG plane(X_WG, m, p);
   Feature f{0, 0.0};
   for (int i = 0; i < nvtx; ++i) {
-    const Eigen::Vector3d v = vertexW(b, X_WG, i);
-    if (m.dot(v) - h > tol) continue;
+    if (plane.offset(vertexG(b, i)) > tol) continue;
     ++f.size;
-    f.extent = std::max(f.extent, (v - p).norm());
+    f.extent = std::max(f.extent, (vertexW(b, X_WG, i) - p).norm());
   }
   f.size = std::max(f.size, 1);
   return f;
@@ -372,8 +385,9 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
     const Eigen::Vector3d& p_host = host1 ? d.p_W1 : d.p_W2;
     auto& cand = cdata.plane_candidates;
     cand.clear();
+    const PlaneInG plane(Xg, m, p_host);
     for (int i = 0; i < nvtx; ++i) {
-      const double g = m.dot(vertexW(guest, Xg, i) - p_host);
+      const double g = plane.offset(vertexG(guest, i));
       if (g <= params.inclusion()) cand.emplace_back(g, i);
     }
     if (cand.empty()) {  // cannot happen beyond rounding (the witness vertex has g = d <= inclusion)
@@ -389,9 +403,9 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
       const Eigen::Vector3d y = vertexW(guest, Xg, cand[static_cast<size_t>(c)].second);
       // d/dt [n^T (p_host - y)] with the plane attached to the host: the host's point velocity at
       // y minus the guest's, along n (body 1 - body 2 with n from 2 to 1, as J_d).
-      pointJacobian(model, data, b1.joint, y, cdata.J_tmp, 1.0, false);
-      pointJacobian(model, data, b2.joint, y, cdata.J_tmp, -1.0, true);
-      A.row(rows).noalias() = d.n_W.transpose() * cdata.J_tmp;
+      A.row(rows).setZero();
+      addPointJacobianAlong(model, data, b1.joint, y, d.n_W, 1.0, A.row(rows));
+      addPointJacobianAlong(model, data, b2.joint, y, d.n_W, -1.0, A.row(rows));
       lb[rows] = -params.xi * (cand[static_cast<size_t>(c)].first - params.d_s) / (params.d_i - params.d_s);
       if (info) info[rows] = PlaneRowInfo{k, host1 ? 2 : 1, cand[static_cast<size_t>(c)].second};
       ++rows;

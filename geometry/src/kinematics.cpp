@@ -71,6 +71,32 @@ void pointJacobian(const Model& model, const Data& data, int joint, const Eigen:
   }
 }
 
+void addPointJacobianAlong(const Model& model, const Data& data, int joint, const Eigen::Vector3d& p_WP,
+                           const Eigen::Vector3d& n_W, double sign,
+                           Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row) {
+  if (joint < 0) return;
+  for (int k : model.joints[joint].support) {
+    const Joint& jk = model.joints[k];
+    const Eigen::Isometry3d& X_WK = data.X_WJ[k];
+    // n . (a x r) = a . (r x n), and n^T (-skew(r) R) = (r x n)^T R.
+    switch (jk.type) {
+      case JointType::kFreeFlyer: {
+        const Eigen::Matrix3d& R_WB = X_WK.linear();
+        const Eigen::Vector3d rxn = (p_WP - X_WK.translation()).cross(n_W);
+        row.segment<3>(jk.idx_v) += sign * (R_WB.transpose() * n_W).transpose();
+        row.segment<3>(jk.idx_v + 3) += sign * (R_WB.transpose() * rxn).transpose();
+        break;
+      }
+      case JointType::kRevolute:
+        row[jk.idx_v] += sign * data.axis_W[k].dot((p_WP - X_WK.translation()).cross(n_W));
+        break;
+      case JointType::kPrismatic:
+        row[jk.idx_v] += sign * data.axis_W[k].dot(n_W);
+        break;
+    }
+  }
+}
+
 void frameJacobian(const Model& model, const Data& data, int frame_id, ReferenceFrame reference,
                    Eigen::Ref<Matrix6X> J) {
   J.setZero();

@@ -206,7 +206,9 @@ TEST(DistanceRobots, SeparationDistanceIsBoundedByVerticesAndPlane) {
         for (const auto& y : v2) high2 = std::max(high2, a.n_W.dot(y));
         EXPECT_LE(a.distance, vertex_min + 2e-6) << where;  // CollisionData::certify_tolerance 1e-6
         EXPECT_GE(low1 - high2, a.distance - 2e-6) << where;
-        if (a.distance > 1e-6) EXPECT_NEAR((a.p_W1 - a.p_W2).norm(), a.distance, 1e-9) << where;
+        if (a.distance > 1e-6) {
+          EXPECT_NEAR((a.p_W1 - a.p_W2).norm(), a.distance, 1e-9) << where;
+        }
         ++checked;
       }
     }

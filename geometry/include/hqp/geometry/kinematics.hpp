@@ -32,6 +32,13 @@ void frameJacobian(const Model& model, const Data& data, int frame_id, Reference
 /// 3 x nv Jacobian, in W, of the linear velocity of a point p_WP (in W, metres) rigidly attached
 /// to the body of joint `joint` (-1: the world, gives zero). Adds `sign` times it into J_WP
 /// when accumulate is true, otherwise overwrites J_WP.
+/// Adds sign * n^T J_WP (the point's velocity along the unit-free direction n, in W) into `row`
+/// (1 x nv), without forming the 3 x nv J_WP: one dot per joint of the chain. What a distance
+/// Jacobian row n^T (J_1(p_1) - J_2(p_2)) needs.
+void addPointJacobianAlong(const Model& model, const Data& data, int joint, const Eigen::Vector3d& p_WP,
+                           const Eigen::Vector3d& n_W, double sign,
+                           Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row);
+
 void pointJacobian(const Model& model, const Data& data, int joint, const Eigen::Vector3d& p_WP,
                    Eigen::Ref<Eigen::Matrix3Xd> J_WP, double sign = 1.0, bool accumulate = false);
 
