@@ -95,7 +95,7 @@ void CollisionNode::work() {
       first = false;
     }
     if (builder_.uncertified_distances() > 0 && !uncertified_logged_) {
-      // A distance the narrow phase could not certify: the conservative plane bound was used.
+      // A distance the narrow phase could not certify: a conservative bound was used.
       uncertified_logged_ = true;
       log::warn("state seq ", state.seq(), ": a pair's distance could not be certified by GJK/EPA; a "
                 "conservative bound is used (geometry/README.md, Narrow phase check)");

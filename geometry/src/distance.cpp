@@ -49,6 +49,8 @@ struct SupportShape {
   Eigen::Matrix3d R;  // R_WG
   Eigen::Vector3d p;  // p_WG
   int* seed;          // warm start of the hull walk
+  /// The shape's extreme point along dir_W (in W): the support function of our GJK and EPA.
+  Eigen::Vector3d operator()(const Eigen::Vector3d& dir_W) const;
 };
 
 /// Extreme vertex of a hull along d (in G): steepest ascent on the vertex graph. On a convex
@@ -109,10 +111,10 @@ void support(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* out) {
   out->v[0] = w.x(), out->v[1] = w.y(), out->v[2] = w.z();
 }
 
-Eigen::Vector3d supportPoint(const SupportShape& shape, const Eigen::Vector3d& dir_W) {
+Eigen::Vector3d SupportShape::operator()(const Eigen::Vector3d& dir_W) const {
   ccd_vec3_t dir, out;
   dir.v[0] = dir_W.x(), dir.v[1] = dir_W.y(), dir.v[2] = dir_W.z();
-  support(&shape, &dir, &out);
+  support(this, &dir, &out);
   return {out.v[0], out.v[1], out.v[2]};
 }
 
@@ -127,12 +129,9 @@ bool certifySeparation(const SupportShape& s1, const SupportShape& s2, Collision
   const Eigen::Vector3d diff = out.p_W1 - out.p_W2;
   if (!(diff.norm() > 0.0)) return true;
   const Eigen::Vector3d n = diff.normalized();
-  const double lower = n.dot(supportPoint(s1, -n)) - n.dot(supportPoint(s2, n));
+  const double lower = n.dot(s1(-n)) - n.dot(s2(n));
   if (d - lower <= cdata.certify_tolerance) return true;
-  const detail::GjkResult g =
-      detail::gjkDistance([&](const Eigen::Vector3d& dir) { return supportPoint(s1, dir); },
-                          [&](const Eigen::Vector3d& dir) { return supportPoint(s2, dir); }, n,
-                          0.1 * cdata.certify_tolerance);
+  const detail::GjkResult g = detail::gjkDistance(s1, s2, n, 0.1 * cdata.certify_tolerance);
   if (g.separated && g.distance <= d) {
     ++cdata.num_recomputed;
     d = g.distance;
@@ -158,12 +157,10 @@ bool certifySeparation(const SupportShape& s1, const SupportShape& s2, Collision
 /// aligned with it. Touching within tolerance (no tetrahedron): d = 0, the caller's normal.
 bool penetration(const SupportShape& s1, const SupportShape& s2, CollisionData& cdata, double& d,
                  PairDistance& out) {
-  auto sup1 = [&](const Eigen::Vector3d& dir) { return supportPoint(s1, dir); };
-  auto sup2 = [&](const Eigen::Vector3d& dir) { return supportPoint(s2, dir); };
   const Eigen::Vector3d c = s1.p - s2.p;
   const double tol = 0.1 * cdata.certify_tolerance;
   const Eigen::Vector3d dir0 = c.norm() > 0 ? Eigen::Vector3d(c) : Eigen::Vector3d::UnitX();
-  const detail::GjkResult g = detail::gjkDistance(sup1, sup2, dir0, tol);
+  const detail::GjkResult g = detail::gjkDistance(s1, s2, dir0, tol);
   if (g.separated) {  // libccd called it an overlap; certified apart (grazing contact)
     d = g.distance;
     out.p_W1 = g.p1;
@@ -172,11 +169,11 @@ bool penetration(const SupportShape& s1, const SupportShape& s2, CollisionData& 
   }
   detail::GjkVertex tetrahedron[4] = {g.simplex[0], g.simplex[1], g.simplex[2], g.simplex[3]};
   int ns = g.simplex_size;
-  if (ns < 4 && !detail::completeTetrahedron(sup1, sup2, tetrahedron, ns, tol)) {
+  if (ns < 4 && !detail::completeTetrahedron(s1, s2, tetrahedron, ns, tol)) {
     d = 0.0;  // A - B is flat around the origin: the shapes touch
     return false;
   }
-  const detail::EpaResult e = detail::epaPenetration(sup1, sup2, tetrahedron, tol);
+  const detail::EpaResult e = detail::epaPenetration(s1, s2, tetrahedron, tol);
   if (!e.certified) ++cdata.num_uncertified;
   d = -e.depth;
   out.p_W1 = e.p1;
@@ -193,8 +190,7 @@ CollisionData::CollisionData(const Model& model, const CollisionModel& collision
       R_WB(collision.bodies.size(), Eigen::Matrix3d::Identity()),
       p_WB(collision.bodies.size(), Eigen::Vector3d::Zero()),
       distances(collision.pairs.size()),
-      support_seed(collision.bodies.size(), 0),
-      J_tmp(Eigen::Matrix3Xd::Zero(3, model.nv)) {
+      support_seed(collision.bodies.size(), 0) {
   for (auto& d : distances) d.J_d = Eigen::RowVectorXd::Zero(model.nv);
   size_t max_vertices = 8;  // a box's corners
   for (const CollisionBody& b : collision.bodies)

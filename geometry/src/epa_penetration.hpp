@@ -35,11 +35,7 @@ struct EpaResult {
 /// along every tried direction (the shapes only touch).
 template <typename SupportA, typename SupportB>
 bool completeTetrahedron(SupportA&& supportA, SupportB&& supportB, GjkVertex (&s)[4], int& ns, double tolerance) {
-  auto support = [&](const Eigen::Vector3d& d, GjkVertex& x) {
-    x.a = supportA(d);
-    x.b = supportB(Eigen::Vector3d(-d));
-    x.w = x.a - x.b;
-  };
+  auto support = [&](const Eigen::Vector3d& d, GjkVertex& x) { minkowskiSupport(supportA, supportB, d, x); };
   const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
   if (ns == 1) {
     for (int k = 0; k < 6 && ns == 1; ++k) {
@@ -89,12 +85,7 @@ EpaResult epaPenetration(SupportA&& supportA, SupportB&& supportB, const GjkVert
   Face face[kMaxFaces];
   int nv = 0, nf = 0;
   EpaResult out;
-  // Extreme point of A - B along d: a on A along d, b on B along -d.
-  auto support = [&](const Eigen::Vector3d& d, GjkVertex& x) {
-    x.a = supportA(d);
-    x.b = supportB(Eigen::Vector3d(-d));
-    x.w = x.a - x.b;
-  };
+  auto support = [&](const Eigen::Vector3d& d, GjkVertex& x) { minkowskiSupport(supportA, supportB, d, x); };
   // The upper bound along the unit direction d (the overlap of A and B along d), with its
   // support points as the deepest points: what the caller uses when EPA cannot certify.
   auto bound = [&](const Eigen::Vector3d& d) {

@@ -26,6 +26,14 @@ struct GjkVertex {
   Eigen::Vector3d w, a, b;
 };
 
+/// The point of A - B extreme along d: a on A extreme along d, b on B extreme along -d.
+template <typename SupportA, typename SupportB>
+void minkowskiSupport(SupportA&& supportA, SupportB&& supportB, const Eigen::Vector3d& d, GjkVertex& x) {
+  x.a = supportA(d);
+  x.b = supportB(Eigen::Vector3d(-d));
+  x.w = x.a - x.b;
+}
+
 struct GjkResult {
   bool separated = false;  ///< certified apart; false: overlap (below) or no convergence
   bool overlap = false;    ///< the origin is (within tolerance) in A - B: touching or penetrating
@@ -48,10 +56,9 @@ GjkResult gjkDistance(SupportA&& supportA, SupportB&& supportB, const Eigen::Vec
   GjkResult out;
   Vertex* s = out.simplex;
   int& ns = out.simplex_size;
+  // The support point towards the origin: A - B extreme along -dir_BA.
   auto addSupport = [&](const Eigen::Vector3d& dir_BA, Vertex& x) {
-    x.a = supportA(Eigen::Vector3d(-dir_BA));
-    x.b = supportB(dir_BA);
-    x.w = x.a - x.b;
+    minkowskiSupport(supportA, supportB, Eigen::Vector3d(-dir_BA), x);
   };
   addSupport(dir0.squaredNorm() > 0 ? dir0 : Eigen::Vector3d::UnitX(), s[0]);
   ns = 1;

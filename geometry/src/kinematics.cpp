@@ -47,30 +47,6 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
   }
 }
 
-void pointJacobian(const Model& model, const Data& data, int joint, const Eigen::Vector3d& p_WP,
-                   Eigen::Ref<Eigen::Matrix3Xd> J_WP, double sign, bool accumulate) {
-  if (!accumulate) J_WP.setZero();
-  if (joint < 0) return;
-  for (int k : model.joints[joint].support) {
-    const Joint& jk = model.joints[k];
-    const Eigen::Isometry3d& X_WK = data.X_WJ[k];
-    switch (jk.type) {
-      case JointType::kFreeFlyer: {
-        const Eigen::Matrix3d& R_WB = X_WK.linear();
-        J_WP.middleCols<3>(jk.idx_v) += sign * R_WB;
-        J_WP.middleCols<3>(jk.idx_v + 3) -= sign * skew(p_WP - X_WK.translation()) * R_WB;
-        break;
-      }
-      case JointType::kRevolute:
-        J_WP.col(jk.idx_v) += sign * data.axis_W[k].cross(p_WP - X_WK.translation());
-        break;
-      case JointType::kPrismatic:
-        J_WP.col(jk.idx_v) += sign * data.axis_W[k];
-        break;
-    }
-  }
-}
-
 void addPointJacobianAlong(const Model& model, const Data& data, int joint, const Eigen::Vector3d& p_WP,
                            const Eigen::Vector3d& n_W, double sign,
                            Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row) {

@@ -76,17 +76,26 @@ Loaded loadRobot(const test::RobotFiles& files, double hull_tolerance) {
   removeDisabledPairs(r.c, loadSrdf(files.srdf));
   return r;
 }
+/// One shipped robot ready for distance queries: model, collision model, their data, and one
+/// PairDistance with its J_d sized.
+struct Scene {
+  explicit Scene(const test::RobotFiles& files)
+      : r(loadRobot(files, kDefaultHullTolerance)), d(r.m), cd(r.m, r.c) {
+    a.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+  }
+  Loaded r;
+  Data d;
+  CollisionData cd;
+  PairDistance a;
+};
 }  // namespace
 
 // The broad phase (bounding spheres, then oriented boxes) never drops a pair within the margin:
 // the active set equals the brute-force one (every pair through the narrow phase).
 TEST(DistanceRobots, BroadPhaseKeepsEveryPairWithinTheMargin) {
   for (const auto& files : test::shippedRobots()) {
-    const Loaded r = loadRobot(files, kDefaultHullTolerance);
-    Data d(r.m);
-    CollisionData cd(r.m, r.c);
-    PairDistance out;
-    out.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+    Scene scene(files);
+    auto& [r, d, cd, out] = scene;
     for (double margin : {0.0, 0.02, 0.05, 0.2}) {
       DistanceOptions opt;
       opt.margin = margin;
@@ -173,11 +182,8 @@ std::vector<Eigen::Vector3d> verticesW(const CollisionBody& b, const Eigen::Isom
 TEST(DistanceRobots, SeparationDistanceIsBoundedByVerticesAndPlane) {
   int checked = 0;
   for (const auto& files : test::shippedRobots()) {
-    const Loaded r = loadRobot(files, kDefaultHullTolerance);
-    Data d(r.m);
-    CollisionData cd(r.m, r.c);
-    PairDistance a;
-    a.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+    Scene scene(files);
+    auto& [r, d, cd, a] = scene;
     const Srdf srdf = loadSrdf(files.srdf);
     std::vector<Eigen::VectorXd> postures;
     if (files.name == "talos") postures.push_back(groupStateConfiguration(r.m, srdf, "half_sitting"));
@@ -237,11 +243,8 @@ TEST(DistanceRobots, PenetrationDepthIsTheSmallestOverlap) {
     robots.back().free_flyer = true;
   }
   for (const auto& files : robots) {
-    const Loaded r = loadRobot(files, kDefaultHullTolerance);
-    Data d(r.m);
-    CollisionData cd(r.m, r.c);
-    PairDistance a;
-    a.J_d = Eigen::RowVectorXd::Zero(r.m.nv);
+    Scene scene(files);
+    auto& [r, d, cd, a] = scene;
     std::vector<unsigned> seeds;
     for (unsigned seed = 1; seed <= 40; ++seed) seeds.push_back(1000 + seed);
     if (files.name == "panda_collision_ff") seeds = {1147};

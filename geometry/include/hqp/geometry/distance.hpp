@@ -37,7 +37,6 @@ struct CollisionData {
   int num_active = 0;                       ///< pairs with d <= margin
   int num_narrow_phase = 0;                 ///< pairs that passed the broad phase
   std::vector<int> support_seed;            ///< per body: last extreme hull vertex (warm start)
-  Eigen::Matrix3Xd J_tmp;                   ///< scratch, 3 x nv
   std::vector<std::pair<double, int>> plane_candidates;  ///< scratch of fillPlaneDamperRows (reserved)
   /// Narrow phase: false (default) runs FCL's libccd GJK (fcl::detail::GJKDistance, the GJK
   /// behind fcl::distance with GST_LIBCCD) with our own support functions (hill climbing on the

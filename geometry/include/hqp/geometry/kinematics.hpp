@@ -29,18 +29,13 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
 void frameJacobian(const Model& model, const Data& data, int frame_id, ReferenceFrame reference,
                    Eigen::Ref<Matrix6X> J);
 
-/// 3 x nv Jacobian, in W, of the linear velocity of a point p_WP (in W, metres) rigidly attached
-/// to the body of joint `joint` (-1: the world, gives zero). Adds `sign` times it into J_WP
-/// when accumulate is true, otherwise overwrites J_WP.
-/// Adds sign * n^T J_WP (the point's velocity along the unit-free direction n, in W) into `row`
-/// (1 x nv), without forming the 3 x nv J_WP: one dot per joint of the chain. What a distance
-/// Jacobian row n^T (J_1(p_1) - J_2(p_2)) needs.
+/// J_WP is the 3 x nv Jacobian, in W, of the linear velocity of a point p_WP (in W, metres)
+/// rigidly attached to the body of joint `joint` (-1: the world, zero). Adds sign * n^T J_WP
+/// (the point's velocity along the direction n, in W) into `row` (1 x nv) without forming J_WP:
+/// one dot per joint of the chain. A distance Jacobian row n^T (J_1(p_1) - J_2(p_2)) is two calls.
 void addPointJacobianAlong(const Model& model, const Data& data, int joint, const Eigen::Vector3d& p_WP,
                            const Eigen::Vector3d& n_W, double sign,
                            Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row);
-
-void pointJacobian(const Model& model, const Data& data, int joint, const Eigen::Vector3d& p_WP,
-                   Eigen::Ref<Eigen::Matrix3Xd> J_WP, double sign = 1.0, bool accumulate = false);
 
 /// Centre of mass p_WCom of the whole robot in W, stored in data.p_WCom and returned.
 const Eigen::Vector3d& centerOfMass(const Model& model, Data& data);
