@@ -315,7 +315,13 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     xr = O.L.row(ro - 1).head(ro - 1);
     foldDependentRow(O, xr, ro - 1, O.m());
   }
+  // ||L row p|| <= ||A_own||_F (W and Y orthogonal): a pivot above the threshold
+  // for that bound needs no row norm (a strided row of the column-major L).
+  double frob2 = 0.0;
+  for (int row : O.rows) frob2 += ws.rows[row].norm * ws.rows[row].norm;
+  const double sure = threshold * std::max(1.0, std::sqrt(frob2));
   for (int p = 0; p < O.r; ++p) {
+    if (std::abs(O.L(p, p)) > sure) continue;
     if (!addsRank(std::abs(O.L(p, p)), O.L.row(p).head(p + 1).norm(), threshold)) {
       buildBlock(ws, own, O.c0, threshold);  // own lost rank elsewhere: refactorise it
       return true;
