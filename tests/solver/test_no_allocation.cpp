@@ -368,5 +368,80 @@ TEST(NoAllocation, RepeatedSolveOfTheSameProblem) {
   expectNoAllocation(countAlongTrajectory(same), "same problem repeated");
 }
 
+/// steps[s] with the last drop[s] rows of level `level` removed (stable row_ids).
+std::vector<Problem> withVaryingRows(std::vector<Problem> steps, int level, int max_drop) {
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    Level& L = steps[s].levels[static_cast<std::size_t>(level)];
+    const int m = L.rows();
+    // 0 on the sizing step, then a pattern that goes up and down (rows coming
+    // into range and leaving it, several at a time).
+    const int drop = s == 0 ? 0 : static_cast<int>((s * 5) % static_cast<std::size_t>(max_drop + 1));
+    L.row_ids.resize(static_cast<std::size_t>(m));
+    for (int i = 0; i < m; ++i) L.row_ids[static_cast<std::size_t>(i)] = i;
+    L.A.conservativeResize(m - drop, Eigen::NoChange);
+    L.lb.conservativeResize(m - drop);
+    L.ub.conservativeResize(m - drop);
+    L.row_ids.resize(static_cast<std::size_t>(m - drop));
+  }
+  return steps;
+}
+
+/// The allocations a solve must make when the row counts change: Result's
+/// per-level vectors whose size changed (w[k]: level k's rows, lambda[k]: the
+/// rows of levels 0..k, sized with compute_multipliers off too) are Eigen
+/// vectors, reallocated by a resize.
+long resultVectorsResized(const Problem& before, const Problem& now) {
+  long n = 0;
+  int offset_before = 0, offset_now = 0;
+  for (std::size_t k = 0; k < now.levels.size(); ++k) {
+    offset_before += before.levels[k].rows();
+    offset_now += now.levels[k].rows();
+    n += before.levels[k].rows() != now.levels[k].rows();
+    n += offset_before != offset_now;
+  }
+  return n;
+}
+
+void expectOnlyResultVectorsResized(const std::vector<Problem>& steps, const SolverOptions& options,
+                                    const std::string& what) {
+  HcodSolver solver(options);
+  ASSERT_EQ(solver.solve(steps[0]).status, Status::Optimal) << what;  // sizing: the largest layout
+  int changes = 0;
+  for (std::size_t s = 1; s < steps.size(); ++s) {
+    const long expected = resultVectorsResized(steps[s - 1], steps[s]);
+    changes += expected > 0;
+    AllocationCounter counter;
+    const Result& r = solver.solve(steps[s]);
+    const long counted = counter.stop();
+    ASSERT_EQ(r.status, Status::Optimal) << what << " step " << s;
+    EXPECT_EQ(counted, expected) << what << " step " << s << ": " << counted << " allocations, " << expected
+                                 << " result vectors resized\n"
+                                 << (counted > 0 ? firstAllocationTrace() : std::string());
+    // The reused buffers give the answer of a solver that never saw another layout.
+    HcodSolver fresh(options);
+    const Result& f = fresh.solve(steps[s]);
+    ASSERT_EQ(f.status, Status::Optimal);
+    for (std::size_t k = 0; k < f.w.size(); ++k)
+      ASSERT_LE((r.w[k] - f.w[k]).cwiseAbs().maxCoeff(), 1e-7 * (1 + f.w[k].cwiseAbs().maxCoeff()))
+          << what << " step " << s << " level " << k;
+  }
+  EXPECT_GT(changes, static_cast<int>(steps.size()) / 2) << what << ": the row counts must change";
+}
+
+TEST(NoAllocation, RowsComingAndGoingAllocateOnlyTheResultVectors) {
+  // Collision-like rows (level 0 of humanoidSteps) come into range and leave it: once the
+  // largest layout has been solved, the buffers are reused (no allocation in the solver);
+  // only Result's vectors of the levels whose size changed are reallocated.
+  const std::vector<Problem> steps = withVaryingRows(humanoidSteps(80, 21), 0, 12);
+  SolverOptions no_multipliers;
+  no_multipliers.compute_multipliers = false;
+  expectOnlyResultVectorsResized(steps, no_multipliers, "humanoid, compute_multipliers off");
+  expectOnlyResultVectorsResized(steps, SolverOptions{}, "humanoid, compute_multipliers on");
+  // The equality-only path's buffers too (a task whose row count changes).
+  const std::vector<Problem> eq =
+      withVaryingRows(equalitySteps(36, {{6, 6, 0}, {12, 10, 2}, {6, 6, 0}, {36, 30, 6}}, 60, 4), 1, 6);
+  expectOnlyResultVectorsResized(eq, SolverOptions{}, "equality-only stack");
+}
+
 }  // namespace
 }  // namespace hqp::test

@@ -450,7 +450,7 @@ void ActiveSearch::deactivate(int g, int own) {
 
 void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {
   if (implicit_certified_) {  // computed by the certificate (same point, same active set)
-    lambda = ws_.level_lambda[k];
+    lambda = ws_.level_lambda[k].head(lambda.size());
     return;
   }
   lambda.setZero();

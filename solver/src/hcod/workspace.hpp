@@ -72,6 +72,10 @@ class Workspace {
   int levels = 0;
   std::vector<int> level_offset;   ///< first global row of each level (size levels + 1)
   std::vector<int> level_rows;     ///< layout the buffers were sized for
+  /// Row capacity of the buffers (all rows; per level): row counts may change
+  /// from solve to solve without reallocation up to these (resize()).
+  int cap_total = 0;
+  std::vector<int> cap_level;
   std::vector<RowInfo> rows;
   const Problem* problem = nullptr;
   /// Every row of the problem, stacked level after level, row-major (copied by
