@@ -8,5 +8,5 @@ if(TARGET hqp_controller)
   target_link_libraries(hqp_paper PUBLIC hqp_controller hqp_solver hqp_geometry PRIVATE nlohmann_json::nlohmann_json)
 
   add_executable(hqp-paper main.cpp)
-  target_link_libraries(hqp-paper PRIVATE hqp_paper hqp_cli)
+  target_link_libraries(hqp-paper PRIVATE hqp_paper hqp_cli hqp_hlsp_io)
 endif()

@@ -335,6 +335,7 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
     }
 
     const Problem& p = c.assemble(input);
+    if (options.on_problem) options.on_problem(step, p);
     for (const std::string& name : out.task_names) rec.task_error.push_back(c.task(name)->error().norm());
     if (out.hand_index >= 0) {
       const controller::Task* hand = c.task(scenario.hand_task);

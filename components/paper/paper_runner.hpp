@@ -22,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -87,6 +88,9 @@ struct RunOptions {
   bool equality_costs = false;  // the equality-only hierarchy (no joint limits): HCOD vs SVD vs COD
   bool keep_q = true;         // StepRecord::q
   bool compare_cold = false;  // also solve every step's problem cold: StepRecord::cold_du
+  // Called with every step's assembled problem before it is solved (hqp-paper --problems: the
+  // closed loop's problems for hqp-bench --file and hqp-solve).
+  std::function<void(int step, const Problem&)> on_problem;
 };
 
 // Names of the stage-cost series, in StepRecord::stage_us order: mode m, stage k at [m * K + k].
