@@ -57,6 +57,18 @@ int ActiveSearch::factorHierarchical(int identity_block) {
     ws_.ib_block_nrows[b] = 0;
     if (b == identity_block) continue;
     const bool own = (b % 2 == 1) && b < 2 * p;
+    if (own && piv == n && B.m() > 0) {
+      // No column left (a regularisation level below a level that took them
+      // all): every row is an N row, and its coordinates are never needed:
+      // its residual is a u - t once u is known (solveHierarchical), its
+      // multipliers are its residuals, and the gradient of the level is taken
+      // to coordinates once (certifyHierarchical). Saves a reflection of every
+      // row through every pivot.
+      if (slots + B.m() > static_cast<int>(X.rows())) return -1;
+      for (int i = 0; i < B.m(); ++i) ws_.ib_slot_row[slots++] = B.rows[i];
+      ws_.ib_block_nrows[b] = B.m();
+      continue;
+    }
     for (int first = 0; first < B.m(); first += kLanes) {
       const int lanes = std::min(kLanes, B.m() - first);
       if (slots + lanes > static_cast<int>(X.rows())) return -1;
@@ -132,6 +144,7 @@ void ActiveSearch::solveHierarchical(int identity_block) {
     const int first = ws_.ib_block_first[b], m = ws_.ib_block_first[b + 1] - first;
     if (m == 0 || b == identity_block) continue;
     const int c0 = ws_.ib_block_c0[b], r = ws_.ib_block_r[b];
+    if (c0 == n) continue;  // no column left: its residuals below, from u
     for (int i = 0; i < m; ++i)
       s[i] = ws_.rows[ws_.ib_slot_row[first + i]].target() - X.row(first + i).head(c0).dot(y.head(c0));
     if (ws_.ib_block_nrows[b] == 0) {
@@ -160,6 +173,13 @@ void ActiveSearch::solveHierarchical(int identity_block) {
   }
   ws_.ib_w = y;
   fromCoordinates(ws_, piv, ws_.ib_w.data(), ws_.u);
+  for (int b = 0; b < 2 * p + 1; ++b) {
+    if (ws_.ib_block_c0[b] != n || b == identity_block) continue;
+    for (int sl = ws_.ib_block_first[b]; sl < ws_.ib_block_first[b + 1]; ++sl) {
+      const int g = ws_.ib_slot_row[sl];
+      ws_.ib_wrow[sl] = ws_.rowDot(g, ws_.u) - ws_.rows[g].target();
+    }
+  }
 }
 
 bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
@@ -198,8 +218,17 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
         if (!r.equality && ((r.side > 0 && w < -scale) || (r.side < 0 && w > scale))) return false;
       }
       if (ws_.ib_block_nrows[b] == 0) continue;  // exact rows: zero multipliers above
-      z.head(c0).setZero();
-      for (int i = 0; i < m; ++i) z.head(c0).noalias() -= ws_.ib_wrow[first + i] * X.row(first + i).head(c0).transpose();
+      if (c0 == ws_.n) {
+        // No column of its own (its rows have no coordinates, factorHierarchical):
+        // the gradient -sum w_i a_i in variable space, then in coordinates.
+        auto& gvar = ws_.scratch_n;
+        gvar.setZero();
+        for (int i = 0; i < m; ++i) ws_.addRowTo(ws_.ib_slot_row[first + i], -ws_.ib_wrow[first + i], gvar);
+        toCoordinates(ws_, piv, gvar.data(), z.data());
+      } else {
+        z.head(c0).setZero();
+        for (int i = 0; i < m; ++i) z.head(c0).noalias() -= ws_.ib_wrow[first + i] * X.row(first + i).head(c0).transpose();
+      }
     }
     // Eq. (39) hierarchically, from the last hard block up.
     double worst = 0.0;
@@ -208,6 +237,12 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
       if (m == 0 || b == identity_block) continue;
       const int c0 = ws_.ib_block_c0[b], r = ws_.ib_block_r[b];
       auto lam = ws_.ib_s.head(m);
+      if (c0 == ws_.n) {
+        // No column of its own: its rows take no share (minimum-norm lambda = 0).
+        for (int i = 0; i < m; ++i)
+          if (lambda) (*lambda)[ws_.ib_slot_row[first + i]] = 0.0;
+        continue;
+      }
       if (ws_.ib_block_nrows[b] == 0) {
         for (int i = m - 1; i >= 0; --i) {
           const int sl = first + i, pv = c0 + i;
