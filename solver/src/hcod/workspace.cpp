@@ -7,10 +7,14 @@ namespace hqp::detail {
 
 namespace {
 
-/// A capacity that covers `needed`, with headroom when it has to grow: a row
-/// count that creeps up (collision pairs coming into range one by one) does
-/// not reallocate at every new maximum.
-int grownCapacity(int needed, int current) { return needed <= current ? current : needed + needed / 4 + 8; }
+/// A capacity that covers `needed`: exact at the first sizing (a fixed layout
+/// keeps the buffers, and the equality path's strides, of its own size), with
+/// headroom when it has to grow: a row count that creeps up (collision pairs
+/// coming into range one by one) does not reallocate at every new maximum.
+int grownCapacity(int needed, int current) {
+  if (needed <= current) return current;
+  return current == 0 ? needed : needed + needed / 4 + 8;
+}
 
 }  // namespace
 
