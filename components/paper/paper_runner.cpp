@@ -155,14 +155,17 @@ Scenario loadScenario(const std::string& path) {
   }
   if (j.contains("self_collision")) {
     const json& c = j["self_collision"];
-    checkKeys(c, {"comment", "task", "d_i", "d_s", "xi", "log_margin", "watch", "exclude_within", "damper_rows",
-                  "max_rows_per_pair"},
+    checkKeys(c, {"comment", "task", "d_i", "d_s", "xi", "d_inc", "log_margin", "watch", "exclude_within",
+                  "damper_rows", "max_rows_per_pair"},
               path, "self_collision");
     s.collision.enabled = true;
     if (c.contains("task")) s.collision.task = c["task"].get<std::string>();
     if (c.contains("d_i")) s.collision.params.d_i = c["d_i"].get<double>();
     if (c.contains("d_s")) s.collision.params.d_s = c["d_s"].get<double>();
     if (c.contains("xi")) s.collision.params.xi = c["xi"].get<double>();
+    if (c.contains("d_inc")) s.collision.params.d_inc = c["d_inc"].get<double>();
+    if (!(s.collision.params.d_inc >= 0.0 && std::isfinite(s.collision.params.d_inc)))
+      fail(path, "self_collision field 'd_inc'", "must be a finite distance >= 0 (m)");
     if (c.contains("log_margin")) s.collision.log_margin = c["log_margin"].get<double>();
     if (c.contains("watch")) s.collision.watch = c["watch"].get<std::vector<std::string>>();
     if (c.contains("exclude_within"))
@@ -303,7 +306,7 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
       const geometry::DamperParams& dp = scenario.collision.params;
       geometry::forwardKinematics(model, *gdata, q);
       geometry::computeDistances(model, *gdata, *coll, *cdata,
-                                 geometry::DistanceOptions{std::max(dp.d_i, scenario.collision.log_margin)});
+                                 geometry::DistanceOptions{std::max(dp.inclusion(), scenario.collision.log_margin)});
       rec.min_distance = rec.min_distance_watch = scenario.collision.log_margin;
       for (int i = 0; i < cdata->num_active; ++i) {
         const geometry::PairDistance& d = cdata->distances[static_cast<size_t>(i)];

@@ -12,6 +12,7 @@
 //    "control_period": 0.001,                       (optional: overrides the stack's)
 //    "targets": [{"step": 0, "task": "right_hand", "position": [x,y,z], "quaternion": [x,y,z,w]}, ...],
 //    "self_collision": {"task": "self_collision", "d_i": 0.05, "d_s": 0.005, "xi": 1.0,
+//                       "d_inc": 0.19 (optional: rows up to this distance, geometry::DamperParams),
 //                       "log_margin": 0.3, "watch": ["arm_right", "gripper_right", "wrist_right"],
 //                       "exclude_within": ["gripper_right", "gripper_left"],
 //                       "damper_rows": "plane", "max_rows_per_pair": 4}}
