@@ -269,7 +269,10 @@ StackConfig parseStackConfig(const std::string& json_text, const std::string& or
   cfg.control_period = number(root, "control_period", 0.001, at);
   if (!(cfg.control_period > 0)) at.fail("control_period", "must be > 0");
 
+  // The loop publishes no multipliers: computing them (Result::lambda) is opt-in.
+  cfg.solver.compute_multipliers = false;
   if (const json* s = find(root, "solver")) {
+    cfg.solver.compute_multipliers = boolean(*s, "compute_multipliers", false, at);
     cfg.solver.time_warm_start = boolean(*s, "time_warm_start", true, at);
     cfg.solver.damping = number(*s, "damping", 0.0, at);
     cfg.solver.max_iterations = static_cast<int>(number(*s, "max_iterations", 0, at));
