@@ -104,9 +104,8 @@ bool Workspace::resize(const Problem& p) {
 
   // Buffers sized by row counts: by capacity.
   const int old_total = cap_total;
-  bool grown = false;
   cap_total = grownCapacity(std::max(total, 1), cap_total);
-  grown = cap_total != old_total;
+  bool grown = cap_total != old_total;
   for (int k = 0; k < L; ++k) {
     const int c = grownCapacity(std::max(level_rows[k], 1), cap_level[k]);
     grown = grown || c != cap_level[k];

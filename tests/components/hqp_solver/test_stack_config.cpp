@@ -84,4 +84,23 @@ TEST(StackConfig, OtherErrors) {
                 .find("field 'timing.mode'"), std::string::npos);
 }
 
+TEST(StackConfig, SolverOptionsAndTyposInTheFileObjects) {
+  const std::string levels = R"([{"name": "a", "tasks": [{"name": "c", "type": "com"}]}])";
+  // The loop publishes no multipliers: off unless asked for.
+  EXPECT_FALSE(talosConfig(levels).solver.compute_multipliers);
+  EXPECT_FALSE(talosConfig(levels, R"("solver": {"time_warm_start": true},)").solver.compute_multipliers);
+  const auto on = talosConfig(levels, R"("solver": {"compute_multipliers": true, "damping": 0.01},)");
+  EXPECT_TRUE(on.solver.compute_multipliers);
+  EXPECT_DOUBLE_EQ(on.solver.damping, 0.01);
+  // A misspelt key of the solver, timing or top-level object is refused with its name.
+  EXPECT_NE(errorOf([&] { talosConfig(levels, R"("solver": {"compute_multiplier": true},)"); })
+                .find("field 'solver.compute_multiplier': not a field of the stack file's solver"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { talosConfig(levels, R"("timing": {"block_deadline": 20},)"); })
+                .find("field 'timing.block_deadline'"), std::string::npos);
+  EXPECT_NE(errorOf([&] { talosConfig(levels, R"("control_periode": 0.002,)"); })
+                .find("field 'control_periode': not a field of the stack file's top level"),
+            std::string::npos);
+}
+
 }  // namespace

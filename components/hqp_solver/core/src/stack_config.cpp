@@ -66,6 +66,17 @@ double number(const json& obj, const char* key, double fallback, const Where& at
   return v->get<double>();
 }
 
+/// A key of `obj` not in `keys` is refused (a typo must not pass silently); `object` prefixes
+/// the field in the message ("solver.compute_multiplier").
+void onlyKeys(const json& obj, const std::string& object, std::initializer_list<const char*> keys, const Where& at) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    bool known = it.key() == "comment";
+    for (const char* k : keys) known = known || it.key() == k;
+    if (!known) at.fail((object.empty() ? "" : object + ".") + it.key(), "not a field of the stack file's " +
+                                                                           (object.empty() ? std::string("top level") : object));
+  }
+}
+
 bool boolean(const json& obj, const char* key, bool fallback, const Where& at) {
   const json* v = find(obj, key);
   if (v == nullptr) return fallback;
@@ -257,11 +268,13 @@ StackConfig parseStackConfig(const std::string& json_text, const std::string& or
     at.fail("", std::string("not valid JSON: ") + e.what());
   }
   if (!root.is_object()) at.fail("", "expected a JSON object");
+  onlyKeys(root, "", {"robot", "control_period", "solver", "timing", "unlisted_blocks", "levels"}, at);
   StackConfig cfg;
   cfg.file = origin;
 
   const json* robot = find(root, "robot");
   if (robot == nullptr || !robot->is_object()) at.fail("robot", "missing (an object with urdf, srdf, free_flyer)");
+  onlyKeys(*robot, "robot", {"urdf", "srdf", "free_flyer"}, at);
   cfg.urdf = resolve(text(*robot, "urdf", at), origin);
   cfg.srdf = resolve(text(*robot, "srdf", at, ""), origin);
   cfg.free_flyer = boolean(*robot, "free_flyer", true, at);
@@ -272,12 +285,14 @@ StackConfig parseStackConfig(const std::string& json_text, const std::string& or
   // The loop publishes no multipliers: computing them (Result::lambda) is opt-in.
   cfg.solver.compute_multipliers = false;
   if (const json* s = find(root, "solver")) {
+    onlyKeys(*s, "solver", {"compute_multipliers", "time_warm_start", "damping", "max_iterations"}, at);
     cfg.solver.compute_multipliers = boolean(*s, "compute_multipliers", false, at);
     cfg.solver.time_warm_start = boolean(*s, "time_warm_start", true, at);
     cfg.solver.damping = number(*s, "damping", 0.0, at);
     cfg.solver.max_iterations = static_cast<int>(number(*s, "max_iterations", 0, at));
   }
   if (const json* t = find(root, "timing")) {
+    onlyKeys(*t, "timing", {"mode", "sync_timeout_ms", "block_deadline_ms", "state_deadline_ms"}, at);
     const std::string mode = text(*t, "mode", at, "latest");
     if (mode == "latest") cfg.timing.mode = TimingMode::kLatest;
     else if (mode == "synchronous") cfg.timing.mode = TimingMode::kSynchronous;
