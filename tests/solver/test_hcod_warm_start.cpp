@@ -20,6 +20,8 @@
 
 #include "hqp/baselines.hpp"
 #include "hqp/hcod_solver.hpp"
+#include "data_paths.hpp"
+#include "hqp/hlsp_json.hpp"
 #include "kkt_certificate.hpp"
 #include "random_hlsp.hpp"
 
@@ -367,6 +369,43 @@ TEST(HcodWarmStart, ResolvingTheSameProblemIsNearlyFree) {
             << ": cold " << cold.iterations << " iterations, warm re-solve of the same problem " << again.iterations;
       }
     }
+  }
+}
+
+TEST(HcodWarmStart, LoopProblemWithABorderlineLexicographicMultiplier) {
+  // A problem of the TALOS control loop (tests/data/loop_problems/README.md):
+  // the search releases a joint-limit row at the posture stage because the
+  // hand level's multiplier on it is inside the tolerance, and re-solving
+  // the same problem must still be certified by the replay. It searched
+  // again at every control step (9 iterations) when the certificates used
+  // the search's threshold for the lexicographic rule.
+  std::vector<ProblemEntry> entries;
+  std::string error;
+  ASSERT_TRUE(readProblemFile(dataPath("loop_problems/talos_joint_at_limit.jsonl"), entries, error)) << error;
+  ASSERT_EQ(entries.size(), 1u);
+  ASSERT_TRUE(entries[0].ok()) << entries[0].error->message;
+  const Problem& p = entries[0].problem;
+  SolverOptions options;
+  options.compute_multipliers = false;  // as in the control loop
+  HcodSolver warm(options);
+  const Result cold = warm.solve(p);
+  ASSERT_EQ(cold.status, Status::Optimal) << cold.message;
+  KktOptions kkt;
+  kkt.check_minimum_norm = true;
+  const KktReport report = checkKkt(p, cold.u, kkt);
+  EXPECT_TRUE(report.pass) << report.summary();
+  const Result cascade = CascadeSolver().solve(p);
+  ASSERT_EQ(cascade.status, Status::Optimal);
+  const ViolationComparison vs_cascade = compareViolations(p, cascade.w, cold.w);
+  EXPECT_TRUE(vs_cascade.agree) << vs_cascade.message;
+  for (int again = 0; again < 3; ++again) {
+    const Result& r = warm.solve(p);
+    ASSERT_EQ(r.status, Status::Optimal) << r.message;
+    EXPECT_EQ(sameResult(p, cold, r), "") << "re-solve " << again;
+    // The first replay lacks the released row (the cold search ended without
+    // it) and adds it as one guess; the certified set is remembered.
+    EXPECT_EQ(r.iterations, again == 0 ? 2 : 1) << "re-solve " << again << ": cold " << cold.iterations << " iterations";
+    EXPECT_EQ(r.warm_start, WarmStart::CertifiedImplicit) << "re-solve " << again;
   }
 }
 

@@ -394,18 +394,21 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) 
   for (std::size_t c = 0; c < ws_.scratch_rows.size(); ++c) {
     const int g = ws_.scratch_rows[c];
     const RowInfo& r = ws_.rows[g];
-    const double scale = mtol * std::max(1.0, r.norm);
     bool needed = false;
     for (int i = r.level + 1; i < current_level_ && !needed; ++i) {
       if (!ws_.level_lambda_valid[i]) {
         levelMultipliers(i, ws_.level_lambda[i]);
         ws_.level_lambda_valid[i] = 1;
       }
-      needed = std::abs(ws_.level_lambda[i][g]) > scale;
+      needed = levelNeedsRow(i, g, need_share_);
     }
     if (!needed) consider(g, ws_.scratch_values[c], false);
   }
   return best;
+}
+
+bool ActiveSearch::levelNeedsRow(int lv, int g, double share) const {
+  return std::abs(ws_.level_lambda[lv][g]) > share * opt_.multiplier_tolerance * std::max(1.0, ws_.rows[g].norm);
 }
 
 void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {

@@ -92,6 +92,22 @@ class ActiveSearch {
   /// returns its global index or -1. For own rows, flip tells that the row is
   /// beyond its other bound: switch sides instead of releasing it.
   int wrongSignMultiplier(int own, int last_hard_block, bool& flip);
+  /// The lexicographic rule's test (IJRR 2014): level lv's multiplier on hard
+  /// row g (ws.level_lambda[lv]) is beyond `share` x multiplier_tolerance
+  /// (x max(1, ||row||)): level lv needs the row, which may then not be
+  /// released below it. The search releases with share 1 (rounding-level
+  /// multipliers do not keep a row). The certificates (the replays) use
+  /// kCertifyNeedShare: a row that a level needs by a multiplier inside the
+  /// search's tolerance but above rounding is not condemned. In exact
+  /// arithmetic any non-zero multiplier keeps the row; the search's tolerance
+  /// may release it, and the hierarchy's exact point of the set without it
+  /// then goes through its bound. Measured in the 1 kHz TALOS loop with the
+  /// robot at rest at a joint limit (hand level multiplier -3.7e-10 or
+  /// -9.96e-10): the search released the row at every step, the next step's
+  /// replay found its point 2e-8 beyond the bound and searched again
+  /// (9 iterations; 18 % of the cycles of a 30 s run).
+  bool levelNeedsRow(int lv, int g, double share) const;
+  static constexpr double kCertifyNeedShare = 1e-4;
   void activate(int g, signed char side, int k, int pre, int own);
   void deactivate(int g, int own);
   /// Back-substitution of the multipliers of blocks last..0 for the gradient in ws.g.
@@ -108,6 +124,7 @@ class ActiveSearch {
   int max_iterations_;
   bool bland_ = false;
   bool continue_replayed_ = false;
+  double need_share_ = 1.0;  ///< levelNeedsRow's share in wrongSignMultiplier: the search's, or the certificate's
   bool implicit_certified_ = false;  ///< replayImplicitBasis succeeded: multipliers in level_lambda
   WarmStart warm_start_ = WarmStart::Cold;
   int current_level_ = 0;

@@ -272,7 +272,7 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block, int& release) 
       const double scale = mtol * std::max(1.0, r.norm);
       if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) continue;
       const bool needed = id_level >= 0 && r.level < id_level && id_level < stage &&
-                          std::abs(ws_.level_lambda[id_level][g]) > scale;
+                          levelNeedsRow(id_level, g, kCertifyNeedShare);
       const double how_wrong = std::abs(lam) / std::max(r.norm, 1e-300);
       if (!needed && how_wrong > worst) {
         worst = how_wrong;

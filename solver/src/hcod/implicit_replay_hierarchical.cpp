@@ -267,7 +267,7 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
         const double scale = mtol * std::max(1.0, r_info.norm);
         if (!((r_info.side > 0 && lam[i] < -scale) || (r_info.side < 0 && lam[i] > scale))) continue;
         bool needed = false;  // lexicographic rule, as wrongSignMultiplier
-        for (int lv = r_info.level + 1; lv < k && !needed; ++lv) needed = std::abs(ws_.level_lambda[lv][g]) > scale;
+        for (int lv = r_info.level + 1; lv < k && !needed; ++lv) needed = levelNeedsRow(lv, g, kCertifyNeedShare);
         const double how_wrong = std::abs(lam[i]) / std::max(r_info.norm, 1e-300);
         if (!needed && how_wrong > worst) {
           worst = how_wrong;
