@@ -78,4 +78,46 @@ TEST(CycleCost, TalosCycleDoesNotAllocateOnceSized) {
   EXPECT_EQ(allocations, 0);
 }
 
+TEST(CycleCost, ABlockArrivingAtItsMaxRowsDoesNotResizeTheSolver) {
+  // The controller sizes its solver for every external block at its max_rows when it is
+  // built (Controller::reserveSolver): the cycle where the collision block first arrives,
+  // at its largest, allocates only the level's and the result's own buffers (their row
+  // counts change): 8 measured, 68 without the sizing (the solver's workspace growing;
+  // 1.5-4 ms in the 1 kHz loop, docs/deployment.md).
+  hqp::controller::Controller c(hqp::controller::loadStackConfig(HQP_TALOS_STACK_FILE));
+  const auto srdf = hqp::geometry::loadSrdf(hqp::test::talosSrdf());
+  const Eigen::VectorXd q = hqp::geometry::groupStateConfiguration(c.model(), srdf, "half_sitting");
+  ASSERT_EQ(c.externals().size(), 1u);
+  const int max_rows = c.externals()[0].max_rows;
+  ASSERT_GT(max_rows, 100);
+  ExternalBlock block;
+  block.id = "self_collision";
+  block.rows = max_rows;
+  block.cols = c.nv();
+  for (int r = 0; r < max_rows; ++r) {
+    for (int col = 0; col < c.nv(); ++col)
+      block.J.push_back(col == 6 + r % 32 ? -1.0 : (col == 6 + (7 * r + 3) % 32 ? 0.1 * (1 + r / 32) : 0.0));
+    block.lb.push_back(-0.5 - 0.01 * r);
+    block.ub.push_back(hqp::kInf);
+    block.row_names.push_back("pair_" + std::to_string(r));
+  }
+  const hqp::controller::ExternalInput without{{nullptr}, {}};
+  const hqp::controller::ExternalInput with{{&block}, {}};
+  for (int step = 0; step < 5; ++step) {
+    c.setConfiguration(q);
+    c.assemble(without);
+    ASSERT_EQ(c.solve().status, hqp::Status::Optimal);
+  }
+  const long before = hqp::bench::allocationCount();
+  c.setConfiguration(q);
+  c.assemble(with);
+  const hqp::Result& r = c.solve();
+  const long allocations = hqp::bench::allocationCount() - before;
+  ASSERT_EQ(r.status, hqp::Status::Optimal) << r.message;
+  EXPECT_EQ(c.problem().levels[static_cast<size_t>(c.externals()[0].level)].rows(), max_rows)
+      << "the block's level holds the block alone in talos_stack.json";
+  std::printf("cycle where a %d-row block arrives: %ld heap allocations\n", max_rows, allocations);
+  EXPECT_LE(allocations, 8);
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
 #include "hqp_controller/controller.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "hqp/geometry/kinematics.hpp"
@@ -46,9 +47,30 @@ Controller::Controller(StackConfig config) : config_(std::move(config)), solver_
   for (const geometry::Joint& j : model_->joints)
     if (j.type != geometry::JointType::kFreeFlyer) names.push_back(j.name);
   setWireJointOrder(names);
+  reserveSolver();
 }
 
 Controller::~Controller() = default;
+
+void Controller::reserveSolver() {
+  // Without it the solver sizes its workspace on the first solve and grows it when a block
+  // first arrives or outgrows the largest so far: measured in the 1 kHz TALOS loop, the first
+  // cycle's solve took 2.95 ms and the first with the collision block 4.19 ms (offline, on a
+  // recorded problem: 1.5-1.7 ms for a fresh solver's first solve, 0.16-0.20 ms once sized; the
+  // sizing itself 2-3 ms, here at start-up). Blocks beyond max_rows still grow it.
+  Problem capacity;
+  capacity.n = problem_.n;
+  for (size_t k = 0; k < segments_.size(); ++k) {
+    int rows = 0;
+    for (const Segment& s : segments_[k])
+      rows += s.task != nullptr ? s.task->rows() : std::max(0, slots_[static_cast<size_t>(s.slot)].max_rows);
+    Level& L = capacity.levels.emplace_back(problem_.levels[k].name, problem_.n);
+    L.A.setZero(rows, problem_.n);
+    L.lb.setZero(rows);
+    L.ub.setZero(rows);
+  }
+  solver_.resize(capacity);
+}
 
 void Controller::setWireJointOrder(const std::vector<std::string>& names) {
   std::vector<int> to_model, to_q;

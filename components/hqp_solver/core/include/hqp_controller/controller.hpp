@@ -101,6 +101,9 @@ class Controller {
     std::vector<std::int64_t> ids;  // built-in row ids
   };
   void copyBlock(const ExternalBlock& b, Level& level, int offset);
+  /// Sizes the solver for the largest problem of the stack (every external block at its
+  /// max_rows), at construction rather than in the control loop.
+  void reserveSolver();
 
   StackConfig config_;
   std::unique_ptr<geometry::Model> model_;
