@@ -82,6 +82,8 @@ TEST(StackConfig, OtherErrors) {
                 .find("field 'k': must be in (0, 1]"), std::string::npos);
   EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "c", "type": "external"}]}])", R"("timing": {"mode": "fast"},)"); })
                 .find("field 'timing.mode'"), std::string::npos);
+  EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "c", "type": "external", "max_rows": 1000000}]}])"); })
+                .find("task 'c' field 'max_rows': must be in [0, 20000]"), std::string::npos);
 }
 
 TEST(StackConfig, SolverOptionsAndTyposInTheFileObjects) {

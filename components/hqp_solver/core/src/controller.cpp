@@ -1,6 +1,7 @@
 #include "hqp_controller/controller.hpp"
 
 #include <algorithm>
+#include <new>
 #include <stdexcept>
 
 #include "hqp/geometry/kinematics.hpp"
@@ -60,6 +61,7 @@ void Controller::reserveSolver() {
   // sizing itself 2-3 ms, here at start-up). Blocks beyond max_rows still grow it.
   Problem capacity;
   capacity.n = problem_.n;
+  long total_rows = 0;
   for (size_t k = 0; k < segments_.size(); ++k) {
     int rows = 0;
     for (const Segment& s : segments_[k])
@@ -68,8 +70,14 @@ void Controller::reserveSolver() {
     L.A.setZero(rows, problem_.n);
     L.lb.setZero(rows);
     L.ub.setZero(rows);
+    total_rows += rows;
   }
-  solver_.resize(capacity);
+  try {
+    solver_.resize(capacity);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(config_.file + ": the solver cannot be sized for " + std::to_string(total_rows) +
+                      " rows (the tasks' rows and the external tasks' max_rows): lower max_rows");
+  }
 }
 
 void Controller::setWireJointOrder(const std::vector<std::string>& names) {

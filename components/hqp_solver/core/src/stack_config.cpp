@@ -246,7 +246,10 @@ TaskConfig parseTask(const json& task, size_t index, Where at, const StackConfig
       t.deadline_s = number(task, "deadline_ms", stack.timing.block_deadline_s * 1e3, at) * 1e-3;
       t.max_rows = static_cast<int>(number(task, "max_rows", 64, at));
       if (!(t.deadline_s > 0)) at.fail("deadline_ms", "must be > 0");
-      if (t.max_rows < 0) at.fail("max_rows", "must be >= 0");
+      // The controller sizes the solver for it when the stack is built, and the solver's
+      // workspace grows with the square of the rows.
+      if (t.max_rows < 0 || t.max_rows > kMaxExternalRows)
+        at.fail("max_rows", "must be in [0, " + std::to_string(kMaxExternalRows) + "]");
       break;
   }
   return t;

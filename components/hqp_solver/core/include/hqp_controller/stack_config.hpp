@@ -14,6 +14,9 @@
 
 namespace hqp::controller {
 
+/// Largest max_rows of an external task (its block and the solver are sized for it).
+inline constexpr int kMaxExternalRows = 20000;
+
 // A bad stack file. what() reads "FILE: level 'L' task 'T' field 'F': problem".
 struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -63,7 +66,7 @@ struct TaskConfig {
   std::string block_id;           // ConstraintBlock id (default: the task name)
   bool required = false;          // missing/stale/rejected -> hold command
   double deadline_s = 0;          // 0: timing.block_deadline
-  int max_rows = 64;              // rows reserved for the block (grows if exceeded)
+  int max_rows = 64;              // rows reserved for the block (grows if exceeded), <= kMaxExternalRows
 };
 
 struct LevelConfig {
