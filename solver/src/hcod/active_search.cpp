@@ -339,7 +339,7 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
   }
 }
 
-int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) {
+int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, double need_share) {
   const double mtol = opt_.multiplier_tolerance;
   const double ftol = opt_.feasibility_tolerance;
   int best = -1;
@@ -400,7 +400,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip) 
         levelMultipliers(i, ws_.level_lambda[i]);
         ws_.level_lambda_valid[i] = 1;
       }
-      needed = levelNeedsRow(i, g, need_share_);
+      needed = levelNeedsRow(i, g, need_share);
     }
     if (!needed) consider(g, ws_.scratch_values[c], false);
   }

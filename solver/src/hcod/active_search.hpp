@@ -90,8 +90,9 @@ class ActiveSearch {
   double ratioTest(int kmax, int& blocking, signed char& side);
   /// Finds an active row whose multiplier has the wrong sign (eq. 38-39);
   /// returns its global index or -1. For own rows, flip tells that the row is
-  /// beyond its other bound: switch sides instead of releasing it.
-  int wrongSignMultiplier(int own, int last_hard_block, bool& flip);
+  /// beyond its other bound: switch sides instead of releasing it. need_share:
+  /// levelNeedsRow's share (1 in the search, kCertifyNeedShare in a certificate).
+  int wrongSignMultiplier(int own, int last_hard_block, bool& flip, double need_share = 1.0);
   /// The lexicographic rule's test (IJRR 2014): level lv's multiplier on hard
   /// row g (ws.level_lambda[lv]) is beyond `share` x multiplier_tolerance
   /// (x max(1, ||row||)): level lv needs the row, which may then not be
@@ -124,7 +125,6 @@ class ActiveSearch {
   int max_iterations_;
   bool bland_ = false;
   bool continue_replayed_ = false;
-  double need_share_ = 1.0;  ///< levelNeedsRow's share in wrongSignMultiplier: the search's, or the certificate's
   bool implicit_certified_ = false;  ///< replayImplicitBasis succeeded: multipliers in level_lambda
   WarmStart warm_start_ = WarmStart::Cold;
   int current_level_ = 0;

@@ -100,7 +100,6 @@ int ActiveSearch::replayRemembered() {
   // hard rows of pre blocks: a dependent hard row is held by the point that
   // activated it, not by the decomposition).
   int certified = 0;
-  need_share_ = kCertifyNeedShare;  // a certificate, as the implicit replay's
   for (; certified < stages; ++certified) {
     const int k = certified;
     current_level_ = k;
@@ -110,10 +109,9 @@ int ActiveSearch::replayRemembered() {
     computeTarget(preBlock(k), last);
     ws_.u = ws_.ustar;
     bool flip = false;
-    if (wrongSignMultiplier(own, final_stage ? last : own - 1, flip) >= 0) break;
+    if (wrongSignMultiplier(own, final_stage ? last : own - 1, flip, kCertifyNeedShare) >= 0) break;  // a certificate
     if (!final_stage) ws_.level_lambda_valid[k] = 0;
   }
-  need_share_ = 1.0;
   ++ws_.iterations;
   if (certified == stages && firstInfeasibleLevel(p) == p) {
     ws_.t_warm += usSince(t1);
