@@ -186,6 +186,56 @@ TEST(HcodRandom, MediumProblemsMatchCascade) {
   EXPECT_GT(active_inequalities, 300);
 }
 
+/// Levels of 48 rows and more: their blocks are factorised with matrix
+/// products (V^T V and X V T of the compact-WY code, block_reflector.hpp)
+/// instead of one product per reflection, which the medium problems never reach.
+TEST(HcodRandom, LargeBlocksMatchCascade) {
+  FailureLog log("large-vs-cascade");
+  HcodSolver hcod;
+  CascadeSolver cascade;
+  int active_inequalities = 0;
+  for (int c = 0; c < 8; ++c) {
+    const std::uint32_t seed = 27000 + c;
+    std::mt19937 rng(seed);
+    RandomHlspOptions o;
+    o.n = uniformInt(rng, 90, 110);
+    o.inequality_fraction = 0.5;
+    o.two_sided_fraction = 0.3;
+    o.activity = 0.3;
+    o.conflict_noise = 0.2;
+    o.bounds_level_vars = o.n / 4;
+    RandomLevelSpec ineq;
+    ineq.rows = o.n / 5;
+    ineq.inequality_fraction = 1.0;
+    RandomLevelSpec task;
+    task.rows = 6;
+    task.rank_free = 4;
+    task.rank_linked = 2;
+    task.inequality_fraction = 0.0;
+    RandomLevelSpec posture;  // more rows than free columns: N rows, and a 48+ row reduction
+    posture.rows = o.n;
+    posture.rank_free = o.n - 8;
+    posture.rank_linked = 8;
+    posture.inequality_fraction = 0.0;
+    o.levels = {ineq, task, posture};
+    const Problem p = randomHlsp(o, rng);
+    ++log.cases;
+    const Result ref = cascade.solve(p);
+    ASSERT_EQ(ref.status, Status::Optimal) << "cascade reference, seed " << seed << ": " << ref.message;
+    hcod.reset();
+    const Result& r = hcod.solve(p);
+    if (const std::string why = certify(p, r); !why.empty()) { log.fail(seed, why); continue; }
+    for (const auto& level : r.active)
+      for (const ActiveRow& a : level) active_inequalities += a.side != BoundSide::Equality;
+    const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
+    if (!cmp.agree) { log.fail(seed, "violations differ from the cascade: " + cmp.message); continue; }
+    const double dx = relativeDistance(r.u, ref.u);
+    if (dx > 1e-6) log.fail(seed, "x differs from the cascade's minimum-norm optimum by " + std::to_string(dx));
+  }
+  log.expectNone();
+  EXPECT_GT(active_inequalities, 40);
+}
+
 // ----------------------------------------------------------- SVD recursion
 
 TEST(HcodRandom, EqualityStacksMatchSvdRecursion) {

@@ -119,7 +119,8 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
     auto T = ws.hT.topLeftCorner(r, r);
     blockReflectorFactor(V, ws.htau.data(), r, T);
     ws.y_permutation = false;
-    applyBlockReflectorOnTheRight(ws.Y.middleCols(B.c0, nf), V, T, ws.hXV.topLeftCorner(ws.n, r));
+    applyBlockReflectorOnTheRight(ws.Y.middleCols(B.c0, nf), V, T, ws.hXV.topLeftCorner(ws.n, r),
+                                  ws.hXVT.topLeftCorner(ws.n, r));
   }
   if (drop_dependent && !ws.nrows.empty()) {
     // Keep the L rows only (lrow_of is increasing, so the copy is in place).

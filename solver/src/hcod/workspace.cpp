@@ -65,6 +65,7 @@ bool Workspace::resize(const Problem& p) {
     hV.resize(n, n);
     hT.resize(n, n);
     hXV.resize(n, n);
+    hXVT.resize(n, n);
     htau.resize(n);
     lrow_of.resize(n + 1);
     memory.assign(2 * L + 1, {});

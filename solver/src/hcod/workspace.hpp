@@ -109,7 +109,7 @@ class Workspace {
   /// reduction works row by row (eq. 19).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> D;
   Eigen::MatrixXd damp;  ///< r x r buffer for the damped solve
-  Eigen::MatrixXd hV, hT, hXV, hX;  ///< reflections of a block being factorised (compact WY)
+  Eigen::MatrixXd hV, hT, hXV, hXVT, hX;  ///< reflections of a block being factorised (compact WY)
   Eigen::VectorXd htau;
   std::vector<int> lrow_of, nrows, scratch_rows;
 
