@@ -188,7 +188,9 @@ TEST(HcodRandom, MediumProblemsMatchCascade) {
 
 /// Levels of 48 rows and more: their blocks are factorised with matrix
 /// products (V^T V and X V T of the compact-WY code, block_reflector.hpp)
-/// instead of one product per reflection, which the medium problems never reach.
+/// instead of one product per reflection, and from 64 rows and free columns
+/// on the rows below each panel of 32 receive its reflections at once
+/// (decomposition.cpp): paths that the medium problems never reach.
 TEST(HcodRandom, LargeBlocksMatchCascade) {
   FailureLog log("large-vs-cascade");
   HcodSolver hcod;

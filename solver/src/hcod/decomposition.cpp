@@ -75,6 +75,28 @@ void foldDependentRows(Workspace& ws, Block& B, int m) {
   }
 }
 
+/// Blocked reduction (factorize): from this many rows and free columns on, the
+/// rows below a panel of kPanelRows rows receive the panel's reflections at once.
+constexpr int kBlockedFrom = 64;
+constexpr int kPanelRows = 32;
+
+/// Rows first..m-1 of D <- D (H_r0 ... H_{r1-1}) on columns [r0, nf): the reflections
+/// found in a panel, as one compact-WY product (three matrix products).
+void applyPanelReflections(Workspace& ws, Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> D,
+                           int first, int m, int r0, int r1, int nf) {
+  const int k = r1 - r0;
+  if (k == 0 || first >= m) return;
+  auto V = ws.hV.block(r0, r0, nf - r0, k);  // zero above each vector's pivot
+  auto T = ws.hT.topLeftCorner(k, k);  // scratch: the block's T is formed after the loop
+  blockReflectorFactor(V, ws.htau.data() + r0, k, T);
+  auto X = D.block(first, r0, m - first, nf - r0);
+  auto XV = ws.hX.block(0, 0, m - first, k);  // hX: free until the dependent rows are folded
+  auto XVT = ws.hX.block(0, k, m - first, k);
+  XV.noalias() = X * V;
+  XVT.noalias() = XV * T.triangularView<Eigen::Upper>();
+  X.noalias() -= XVT * V.transpose();
+}
+
 /// Row-wise reduction of the block whose coordinates (m rows, nf columns
 /// relative to Y column B.c0) are in ws.D. The reflections are applied to the
 /// block's rows as they are found, and to Y's columns [c0, c0 + nf) at the end
@@ -83,7 +105,19 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
   auto D = ws.D.topLeftCorner(m, nf);
   int r = 0;
   ws.nrows.clear();
+  // Each reflection is applied to the later rows of its panel at once (they
+  // need it for their rank test) and to the rows below the panel by
+  // applyPanelReflections: for the 200-row level of hqp-bench's scale-200 case
+  // the row-by-row loop streamed the whole D once per reflection.
+  const bool blocked = m >= kBlockedFrom && nf >= kBlockedFrom;
+  int panel_end = blocked ? kPanelRows : m;
+  int panel_r0 = 0;
   for (int i = 0; i < m; ++i) {
+    if (i == panel_end) {
+      applyPanelReflections(ws, D, i, m, panel_r0, r, nf);
+      panel_r0 = r;
+      panel_end = std::min(m, panel_end + kPanelRows);
+    }
     const RowInfo& info = ws.rows[B.rows[i]];
     const double rho = r < nf ? D.row(i).segment(r, nf - r).norm() : 0.0;
     if (r < nf && addsRank(rho, info.norm, threshold)) {
@@ -96,7 +130,7 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
       D.row(i).segment(r, len).makeHouseholder(essential, tau, beta);
       ws.htau[r] = tau;
       // The later rows, each a contiguous row: x <- x (I - tau v v^T).
-      for (int j = i + 1; j < m; ++j) {
+      for (int j = i + 1; j < panel_end; ++j) {
         auto x = D.row(j).segment(r, len);
         const double s = tau * (x[0] + x.tail(len - 1).dot(essential.transpose()));
         x[0] -= s;
