@@ -361,6 +361,27 @@ TEST(NoAllocation, WarmStartedSolvesWithDamping) {
   expectNoAllocation(countAlongTrajectory(humanoidSteps(80, 11), o), "humanoid, damping 0.1");
 }
 
+TEST(NoAllocation, LargeLevelsSolvedColdAndWarm) {
+  // 100 variables and a last level of 100 dense rows: its block is reduced with
+  // the matrix products and panels of the large-block code (block_reflector.hpp,
+  // factorize), in every cold solve and in warm-started solves that search.
+  hqp::test::RandomTrajectoryOptions t;
+  t.problem.n = 100;
+  t.problem.bounds_level_vars = 25;
+  t.problem.levels = {{20, 20, 0, 1.0}, {6, 4, 2, 0.0}, {100, 92, 8, 0.0}};
+  t.problem.activity = 0.3;
+  t.problem.conflict_noise = 0.2;
+  t.steps = 25;
+  t.drift = 0.3;
+  const std::vector<Problem> steps = hqp::test::randomTrajectory(t, std::uint32_t{12});
+  const CountReport warm = countAlongTrajectory(steps);
+  EXPECT_GT(warm.active_inequalities_max, 0);
+  expectNoAllocation(warm, "100 variables, warm-started");
+  SolverOptions cold;
+  cold.time_warm_start = false;
+  expectNoAllocation(countAlongTrajectory(steps, cold), "100 variables, cold");
+}
+
 TEST(NoAllocation, RepeatedSolveOfTheSameProblem) {
   const std::vector<Problem> steps = humanoidSteps(2, 9);
   std::vector<Problem> same(50, steps[1]);
