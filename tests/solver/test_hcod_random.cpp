@@ -151,6 +151,23 @@ RandomHlspOptions mediumLayout(std::mt19937& rng) {
   return o;
 }
 
+/// A cold HCOD solve of p against the cascade: certified, the same violations
+/// level by level, the same minimum-norm u. Counts the active inequality rows.
+void compareWithCascade(const Problem& p, std::uint32_t seed, HcodSolver& hcod, CascadeSolver& cascade, FailureLog& log,
+                        int& active_inequalities) {
+  const Result ref = cascade.solve(p);
+  ASSERT_EQ(ref.status, Status::Optimal) << "cascade reference, seed " << seed << ": " << ref.message;
+  hcod.reset();
+  const Result& r = hcod.solve(p);
+  if (const std::string why = certify(p, r); !why.empty()) return log.fail(seed, why);
+  for (const auto& level : r.active)
+    for (const ActiveRow& a : level) active_inequalities += a.side != BoundSide::Equality;
+  const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
+  if (!cmp.agree) return log.fail(seed, "violations differ from the cascade: " + cmp.message);
+  const double dx = relativeDistance(r.u, ref.u);
+  if (dx > 1e-6) log.fail(seed, "x differs from the cascade's minimum-norm optimum by " + std::to_string(dx));
+}
+
 TEST(HcodRandom, MediumProblemsMatchCascade) {
   FailureLog log("medium-vs-cascade");
   HcodSolver hcod;
@@ -166,17 +183,7 @@ TEST(HcodRandom, MediumProblemsMatchCascade) {
     max_levels = std::max<int>(max_levels, static_cast<int>(p.levels.size()));
     for (const Level& L : p.levels)
       for (int i = 0; i < L.rows(); ++i) two_sided += std::isfinite(L.lb[i]) && std::isfinite(L.ub[i]) && !L.isEquality(i);
-    const Result ref = cascade.solve(p);
-    ASSERT_EQ(ref.status, Status::Optimal) << "cascade reference, seed " << seed << ": " << ref.message;
-    hcod.reset();
-    const Result& r = hcod.solve(p);
-    if (const std::string why = certify(p, r); !why.empty()) { log.fail(seed, why); continue; }
-    for (const auto& level : r.active)
-      for (const ActiveRow& a : level) active_inequalities += a.side != BoundSide::Equality;
-    const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
-    if (!cmp.agree) { log.fail(seed, "violations differ from the cascade: " + cmp.message); continue; }
-    const double dx = relativeDistance(r.u, ref.u);
-    if (dx > 1e-6) log.fail(seed, "x differs from the cascade's minimum-norm optimum by " + std::to_string(dx));
+    compareWithCascade(p, seed, hcod, cascade, log, active_inequalities);
   }
   log.expectNone();
   // The family really covers what it claims.
@@ -222,17 +229,7 @@ TEST(HcodRandom, LargeBlocksMatchCascade) {
     o.levels = {ineq, task, posture};
     const Problem p = randomHlsp(o, rng);
     ++log.cases;
-    const Result ref = cascade.solve(p);
-    ASSERT_EQ(ref.status, Status::Optimal) << "cascade reference, seed " << seed << ": " << ref.message;
-    hcod.reset();
-    const Result& r = hcod.solve(p);
-    if (const std::string why = certify(p, r); !why.empty()) { log.fail(seed, why); continue; }
-    for (const auto& level : r.active)
-      for (const ActiveRow& a : level) active_inequalities += a.side != BoundSide::Equality;
-    const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
-    if (!cmp.agree) { log.fail(seed, "violations differ from the cascade: " + cmp.message); continue; }
-    const double dx = relativeDistance(r.u, ref.u);
-    if (dx > 1e-6) log.fail(seed, "x differs from the cascade's minimum-norm optimum by " + std::to_string(dx));
+    compareWithCascade(p, seed, hcod, cascade, log, active_inequalities);
   }
   log.expectNone();
   EXPECT_GT(active_inequalities, 40);
