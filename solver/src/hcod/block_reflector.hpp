@@ -44,20 +44,30 @@ inline void blockReflectorFactor(const Eigen::Ref<const Eigen::MatrixXd>& V, con
   }
 }
 
+/// X <- X H_0 ... H_{r-1} = X - (X V) T V^T as three matrix products (one of them
+/// triangular), with scratch XV and XVT (rows(X) x r each).
+template <typename XType>
+void applyBlockReflectorByProducts(XType&& X, const Eigen::Ref<const Eigen::MatrixXd>& V,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& T, Eigen::Ref<Eigen::MatrixXd> XV,
+                                   Eigen::Ref<Eigen::MatrixXd> XVT) {
+  XV.noalias() = X * V;
+  XVT.noalias() = XV * T.triangularView<Eigen::Upper>();
+  X.noalias() -= XVT * V.transpose();
+}
+
 /// X <- X H_0 ... H_{r-1} = X - (X V) T V^T, with scratch XV and XVT (rows(X) x r each).
 template <typename XType>
 void applyBlockReflectorOnTheRight(XType&& X, const Eigen::Ref<const Eigen::MatrixXd>& V,
                                    const Eigen::Ref<const Eigen::MatrixXd>& T, Eigen::Ref<Eigen::MatrixXd> XV,
                                    Eigen::Ref<Eigen::MatrixXd> XVT) {
   const int r = static_cast<int>(V.cols());
-  XV.noalias() = X * V;
   if (r >= kBlockReflectorGemmFrom) {
-    // One triangular matrix product: the column-by-column update in place (below) took 302 us
-    // of 690 for X 200 x 185 (r = 185), the product 108 us (measured with the same inputs).
-    XVT.noalias() = XV * T.triangularView<Eigen::Upper>();
-    X.noalias() -= XVT * V.transpose();
+    // XV T by one triangular product: the column-by-column update in place (below) took
+    // 302 us of 690 for X 200 x 185 (r = 185), the product 108 us (same inputs).
+    applyBlockReflectorByProducts(X, V, T, XV, XVT);
     return;
   }
+  XV.noalias() = X * V;
   for (int j = r - 1; j >= 0; --j) {  // XV <- XV T in place (T upper triangular)
     XV.col(j) *= T(j, j);
     for (int q = 0; q < j; ++q) XV.col(j) += T(q, j) * XV.col(q);

@@ -81,7 +81,7 @@ constexpr int kBlockedFrom = 64;
 constexpr int kPanelRows = 32;
 
 /// Rows first..m-1 of D <- D (H_r0 ... H_{r1-1}) on columns [r0, nf): the reflections
-/// found in a panel, as one compact-WY product (three matrix products).
+/// found in a panel, as one compact-WY product.
 void applyPanelReflections(Workspace& ws, Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> D,
                            int first, int m, int r0, int r1, int nf) {
   const int k = r1 - r0;
@@ -89,12 +89,9 @@ void applyPanelReflections(Workspace& ws, Eigen::Ref<Eigen::Matrix<double, Eigen
   auto V = ws.hV.block(r0, r0, nf - r0, k);  // zero above each vector's pivot
   auto T = ws.hT.topLeftCorner(k, k);  // scratch: the block's T is formed after the loop
   blockReflectorFactor(V, ws.htau.data() + r0, k, T);
-  auto X = D.block(first, r0, m - first, nf - r0);
-  auto XV = ws.hX.block(0, 0, m - first, k);  // hX: free until the dependent rows are folded
-  auto XVT = ws.hX.block(0, k, m - first, k);
-  XV.noalias() = X * V;
-  XVT.noalias() = XV * T.triangularView<Eigen::Upper>();
-  X.noalias() -= XVT * V.transpose();
+  // hX: free until the dependent rows are folded, after the reduction.
+  applyBlockReflectorByProducts(D.block(first, r0, m - first, nf - r0), V, T, ws.hX.block(0, 0, m - first, k),
+                                ws.hX.block(0, k, m - first, k));
 }
 
 /// Row-wise reduction of the block whose coordinates (m rows, nf columns
