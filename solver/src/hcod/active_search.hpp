@@ -61,8 +61,9 @@ class ActiveSearch {
   /// Every stage's tests on that factorisation (as certifyImplicit).
   bool certifyHierarchical(int identity_block, int& release);
   /// The row outside the own blocks of levels < `levels` most violated at ws.u
-  /// (relative to 1 + |bound|, beyond the feasibility tolerance), or -1.
-  int mostViolatedRow(int levels) const;
+  /// (relative to 1 + |bound|, beyond the feasibility tolerance), or -1;
+  /// `violated` receives how many such rows there are.
+  int mostViolatedRow(int levels, int& violated) const;
   /// Guesses (rows added or released) the implicit replay may try.
   static constexpr int kImplicitGuesses = 4;
   /// Appends the remembered rows of block b (levels <= max_level) that still

@@ -80,13 +80,17 @@ bool ActiveSearch::replayImplicitBasis() {
     int release = -1;
     const bool signs = hierarchical ? certifyHierarchical(identity_block, release)
                                     : certifyImplicit(slots, identity_block, release);
-    const int add = signs ? mostViolatedRow(p) : -1;
+    int violated = 0;
+    const int add = mostViolatedRow(p, violated);
     ws_.t_warm += usSince(t1);
     if (signs && add < 0) {
       implicit_certified_ = true;
       return true;
     }
-    if (guesses == kImplicitGuesses) break;
+    // Each violated row needs a guess of its own (and a wrong sign one more):
+    // when the guesses left cannot cover them, the set has changed too much
+    // for this replay, and its factorisations would be spent for nothing.
+    if (guesses + violated + (signs ? 0 : 1) > kImplicitGuesses) break;
     if (!signs) {
       if (release < 0) break;  // an own row on the wrong side of its bound
       RowInfo& r = ws_.rows[release];
@@ -118,11 +122,14 @@ bool ActiveSearch::replayImplicitBasis() {
   return false;
 }
 
-int ActiveSearch::mostViolatedRow(int levels) const {
+int ActiveSearch::mostViolatedRow(int levels, int& violated) const {
   int worst = -1;
   double worst_v = opt_.feasibility_tolerance;
+  violated = 0;
   for (int g = 0; g < ws_.level_offset[levels]; ++g) {
     const double v = heldRowViolation(g);
+    if (v <= opt_.feasibility_tolerance) continue;
+    ++violated;
     if (v > worst_v) {
       worst = g;
       worst_v = v;
