@@ -59,6 +59,15 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
     }
   }
   if (equality_only && fast_equalities) return true;
+  // The problem's matrices are read once, below, often from memory (a stored
+  // trajectory; ~23 KB for the humanoid stack): every cache line is requested
+  // first, so that the misses overlap instead of waiting one after the other
+  // behind the copy (measured 0.35-0.4 us of a 12 us time-warm humanoid step).
+  for (int k = 0; k < ws.levels; ++k) {
+    const char* a = reinterpret_cast<const char*>(p.levels[k].A.data());
+    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(p.levels[k].A.size());
+    for (std::size_t o = 0; o < bytes; o += 64) __builtin_prefetch(a + o, 0, 1);
+  }
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
     // Row-major copy in the source's order: the source (column-major, often
