@@ -38,7 +38,18 @@ inline void reflectPacket(const Workspace& ws, int p, double* P) {
   const int n = ws.n;
   const double* v = ws.ib_V.col(p).data();
   Packet s = Eigen::Map<const Packet>(P + p * kLanes);
-  for (int j = p + 1; j < n; ++j) s += v[j] * Eigen::Map<const Packet>(P + j * kLanes);
+  // Four chains: one would wait for each multiply-add's latency (measured:
+  // 3-10 % of a time-warm humanoid or collision step, binaries alternated).
+  Packet s1 = Packet::Zero(), s2 = Packet::Zero(), s3 = Packet::Zero();
+  int i = p + 1;
+  for (; i + 3 < n; i += 4) {
+    s += v[i] * Eigen::Map<const Packet>(P + i * kLanes);
+    s1 += v[i + 1] * Eigen::Map<const Packet>(P + (i + 1) * kLanes);
+    s2 += v[i + 2] * Eigen::Map<const Packet>(P + (i + 2) * kLanes);
+    s3 += v[i + 3] * Eigen::Map<const Packet>(P + (i + 3) * kLanes);
+  }
+  for (; i < n; ++i) s += v[i] * Eigen::Map<const Packet>(P + i * kLanes);
+  s += (s1 + s2) + s3;
   s *= tau;
   Eigen::Map<Packet>(P + p * kLanes) -= s;
   for (int j = p + 1; j < n; ++j) Eigen::Map<Packet>(P + j * kLanes) -= v[j] * s;
