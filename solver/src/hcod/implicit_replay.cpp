@@ -191,13 +191,19 @@ int ActiveSearch::factorImplicit(int identity_block, bool& target_done) {
   for (int first = slots; first < slots + dense; first += kLanes) {
     const int lanes = std::min(kLanes, slots + dense - first);
     const bool carry_t = t_var && lanes < kLanes;
-    std::fill(P, P + static_cast<std::ptrdiff_t>(n) * kLanes, 0.0);
-    for (int q = 0; q < lanes; ++q) {
-      const double* a = ws_.A.row(ws_.ib_slot_row[first + q]).data();
-      for (int c = 0; c < n; ++c) P[c * kLanes + q] = a[ws_.ib_var_of_col[c]];
+    // Coordinate by coordinate: each packet is written whole (one cache line,
+    // no zero fill first: unused lanes get 0 here), the lanes' entries read
+    // from their rows (and the target's lane) (2 % of a time-warm step).
+    const double* rows[kLanes];
+    for (int q = 0; q < kLanes; ++q)
+      rows[q] = q < lanes ? ws_.A.row(ws_.ib_slot_row[first + q]).data() : (q == lanes && carry_t ? t_var : nullptr);
+    const int filled = carry_t ? lanes + 1 : lanes;
+    for (int c = 0; c < n; ++c) {
+      const int var = ws_.ib_var_of_col[c];
+      double* pc = P + c * kLanes;
+      for (int q = 0; q < filled; ++q) pc[q] = rows[q][var];
+      for (int q = filled; q < kLanes; ++q) pc[q] = 0.0;
     }
-    if (carry_t)
-      for (int c = 0; c < n; ++c) P[c * kLanes + lanes] = t_var[ws_.ib_var_of_col[c]];
     for (int piv = 0; piv < first; ++piv) reflectPacket(ws_, piv, P);
     for (int q = 0; q < lanes; ++q) {
       const int s_new = first + q;
