@@ -70,20 +70,31 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
   }
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
-    // Row-major copy in the source's order: the source (column-major, often
-    // not in cache: a trajectory of stored problems) is read contiguously and
-    // the writes go to ws.A, which stays in cache from solve to solve. (Eigen's
-    // transposing assignment reads the source along its rows, one cache line
-    // per entry: measured 2 us of a 10 us warm step.) Then one contiguous pass
-    // per row: non-zeros and norm.
+    // Row-major copy, the source (column-major, often not in cache: a
+    // trajectory of stored problems) read along its columns, 8 columns at a
+    // time: each source column is read contiguously and each row of ws.A (in
+    // cache from solve to solve) receives 8 consecutive entries at once.
+    // (Eigen's transposing assignment reads the source along its rows, one
+    // cache line per entry: measured 2 us of a 10 us warm step; one column at
+    // a time, each write went to another line: 0.25-0.3 us more per humanoid
+    // or collision step with the problem in cache, as a control loop has it.)
+    // Then one contiguous pass per row: non-zeros and norm.
     {
       const int m = L.rows();
       const Eigen::Index ld = ws.A.outerStride();
+      const Eigen::Index ls = L.A.outerStride();
       double* dst = ws.A.data() + static_cast<Eigen::Index>(ws.level_offset[k]) * ld;
-      for (int j = 0; j < ws.n; ++j) {
-        const double* col = L.A.data() + static_cast<Eigen::Index>(j) * L.A.outerStride();
-        double* d = dst + j;
-        for (int i = 0; i < m; ++i) d[i * ld] = col[i];
+      int j = 0;
+      for (; j + 8 <= ws.n; j += 8) {
+        const double* cols = L.A.data() + static_cast<Eigen::Index>(j) * ls;
+        for (int i = 0; i < m; ++i) {
+          double* d = dst + i * ld + j;
+          for (int q = 0; q < 8; ++q) d[q] = cols[q * ls + i];
+        }
+      }
+      for (; j < ws.n; ++j) {
+        const double* col = L.A.data() + static_cast<Eigen::Index>(j) * ls;
+        for (int i = 0; i < m; ++i) dst[i * ld + j] = col[i];
       }
     }
     int next_var = 0;  // bounds usually come in variable order: try the next variable first
