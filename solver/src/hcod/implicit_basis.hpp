@@ -39,7 +39,8 @@ inline void reflectPacket(const Workspace& ws, int p, double* P) {
   const double* v = ws.ib_V.col(p).data();
   Packet s = Eigen::Map<const Packet>(P + p * kLanes);
   // Four chains: one would wait for each multiply-add's latency (measured:
-  // 3-10 % of a time-warm humanoid or collision step, binaries alternated).
+  // 3-10 % of a time-warm humanoid or collision step, old and new code
+  // alternated pass by pass in one binary).
   Packet s1 = Packet::Zero(), s2 = Packet::Zero(), s3 = Packet::Zero();
   int i = p + 1;
   for (; i + 3 < n; i += 4) {
