@@ -7,7 +7,8 @@
 //     certificate (minimum norm included) on every step;
 //   - layout changes (n, level count, row counts) fall back to a cold solve;
 //   - level_warm_start = false ("from scratch") gives the same results;
-//   - the time warm start needs fewer active-set iterations than cold solves.
+//   - the time warm start needs fewer active-set iterations than cold solves;
+//   - the implicit replay's guesses, and its giving up when they cannot suffice.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -406,6 +407,58 @@ TEST(HcodWarmStart, LoopProblemWithABorderlineLexicographicMultiplier) {
     // it) and adds it as one guess; the certified set is remembered.
     EXPECT_EQ(r.iterations, again == 0 ? 2 : 1) << "re-solve " << again << ": cold " << cold.iterations << " iterations";
     EXPECT_EQ(r.warm_start, WarmStart::CertifiedImplicit) << "re-solve " << again;
+  }
+}
+
+/// n joint-limit bounds |u_i| <= 1 above the posture u = t, with t_i = 1 + 0.1 (i + 1)
+/// beyond the limit for i < beyond, 0.5 elsewhere: the optimum holds exactly
+/// `beyond` bounds at their upper side.
+Problem postureBeyondLimits(int n, int beyond) {
+  Problem p;
+  p.n = n;
+  Level limits("joint_limits", n);
+  limits.A = Eigen::MatrixXd::Identity(n, n);
+  limits.lb = Eigen::VectorXd::Constant(n, -1.0);
+  limits.ub = Eigen::VectorXd::Constant(n, 1.0);
+  p.levels.push_back(limits);
+  Level posture("posture", n);
+  posture.A = Eigen::MatrixXd::Identity(n, n);
+  posture.lb = Eigen::VectorXd::Constant(n, 0.5);
+  for (int i = 0; i < beyond; ++i) posture.lb[i] = 1.0 + 0.1 * (i + 1);
+  posture.ub = posture.lb;
+  p.levels.push_back(posture);
+  return p;
+}
+
+TEST(HcodWarmStart, ImplicitReplayGivesUpWhenViolatedRowsOutnumberItsGuesses) {
+  // The previous step held no bound; at this step `beyond` bounds are
+  // violated at the replayed point. The implicit replay adds one violated row
+  // per guess (4 guesses: ActiveSearch::kImplicitGuesses), each certified
+  // again (one iteration each). When more rows are violated than it has
+  // guesses left it gives up at once (d4afd08) and the search takes over,
+  // instead of spending its guesses for nothing: measured without that rule,
+  // beyond + 8 iterations where it now takes beyond + 4 (the cold solve:
+  // beyond + 3).
+  constexpr int kGuesses = 4;
+  const int n = 10;
+  for (int beyond = 0; beyond <= 8; ++beyond) {
+    HcodSolver warm;
+    HcodSolver cold(coldOptions());
+    ASSERT_EQ(warm.solve(postureBeyondLimits(n, 0)).status, Status::Optimal);
+    const Problem p = postureBeyondLimits(n, beyond);
+    const Result& rw = warm.solve(p);
+    const Result& rc = cold.solve(p);
+    ASSERT_EQ(sameResult(p, rw, rc), "") << beyond << " bounds beyond";
+    for (int i = 0; i < n; ++i)
+      EXPECT_NEAR(rw.u[i], i < beyond ? 1.0 : 0.5, 1e-12) << beyond << " bounds beyond, u[" << i << "]";
+    if (beyond <= kGuesses) {
+      EXPECT_EQ(rw.warm_start, WarmStart::CertifiedImplicit) << beyond << " bounds beyond";
+      EXPECT_EQ(rw.iterations, 1 + beyond) << beyond << " bounds beyond: one factorisation per guess";
+    } else {
+      EXPECT_EQ(rw.warm_start, WarmStart::Searched) << beyond << " bounds beyond";
+      EXPECT_LE(rw.iterations, rc.iterations + 1)
+          << beyond << " bounds beyond: the replay gives up after one factorisation (cold " << rc.iterations << ")";
+    }
   }
 }
 
