@@ -18,3 +18,16 @@ foreach(test_source ${HQP_SOLVER_TESTS})
     HQP_SOLVE_EXE="$<TARGET_FILE_DIR:hqp_solver>/../bin/hqp-solve")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# hqp-certify: the solver checked on any problem file against the cascade and
+# the KKT certificate (tools/hqp_certify.cpp; --help).
+add_executable(hqp-certify tools/hqp_certify.cpp)
+target_link_libraries(hqp-certify PRIVATE hqp_test_support)
+foreach(example traj_humanoid collision degenerate)
+  add_test(NAME hqp_certify_${example} COMMAND hqp-certify ${HQP_TEST_DATA_DIR}/hlsp_examples/${example}.jsonl)
+  set_tests_properties(hqp_certify_${example} PROPERTIES
+    PASS_REGULAR_EXPRESSION "problems: ref not optimal 0; differ from ref: cold 0, warm 0; KKT failures: ref 0, cold 0, warm 0; HCOD not optimal 0")
+endforeach()
+add_test(NAME hqp_certify_bad_input COMMAND hqp-certify ${HQP_TEST_DATA_DIR}/bad_inputs/lb_greater_than_ub.json)
+set_tests_properties(hqp_certify_bad_input PROPERTIES
+  PASS_REGULAR_EXPRESSION "problem at line 1: level 1 \\(\"target\"\\), row 1, field \"lb\": lb = 3 is greater than ub = 1")
