@@ -11,6 +11,7 @@
 #include "brute_force.hpp"
 #include "data_paths.hpp"
 #include "hqp/baselines.hpp"
+#include "hqp/hcod_solver.hpp"
 #include "hqp/hlsp_json.hpp"
 #include "kkt_certificate.hpp"
 #include "random_hlsp.hpp"
@@ -271,6 +272,33 @@ TEST(Baselines, KktCertificateRefusesPerturbedSolutions) {
     if (!checkKkt(problem, perturbed).pass) ++refused;
   }
   EXPECT_EQ(refused, tried);
+}
+
+TEST(Baselines, KktCertificateConvergesWithMoreHeldRowsThanVariables) {
+  // Step 896 of paper_selfcollision_below_scenario.json (tests/data/certificate/README.md):
+  // 44 rows held above min_velocity in 38 variables. The multiplier search
+  // (Lawson-Hanson) cycled there to its cap, a column entering and leaving at
+  // once, and the certificate failed the cascade's and the HCOD's answer
+  // (relative residual 1.9e-2) although both agree to 1e-11; with such columns
+  // left out until x moves, it converges and both pass (9.2e-10).
+  std::vector<ProblemEntry> entries;
+  std::string error;
+  ASSERT_TRUE(readProblemFile(dataPath("certificate/paper_selfcollision_below_step896.jsonl"), entries, error)) << error;
+  ASSERT_EQ(entries.size(), 1u);
+  ASSERT_TRUE(entries[0].ok()) << entries[0].error->message;
+  const Problem& p = entries[0].problem;
+  const Result cascade = CascadeSolver().solve(p);
+  ASSERT_EQ(cascade.status, Status::Optimal) << cascade.message;
+  SolverOptions options;
+  options.time_warm_start = false;
+  const Result hcod = HcodSolver(options).solve(p);
+  ASSERT_EQ(hcod.status, Status::Optimal) << hcod.message;
+  EXPECT_TRUE(compareViolations(p, cascade.w, hcod.w).agree);
+  for (const Result* r : {&cascade, &hcod}) {
+    const KktReport report = checkKkt(p, r->u);
+    EXPECT_TRUE(report.pass) << report.summary();
+    for (const KktLevelReport& level : report.levels) EXPECT_TRUE(level.converged) << "level " << level.level;
+  }
 }
 
 TEST(Baselines, KktMinimumNormCheckSeesNullSpaceMoves) {

@@ -43,6 +43,7 @@ KktLevelReport certifyLevel(const Problem& problem, const std::vector<Eigen::Vec
   for (std::size_t c = 0; c < columns.size(); ++c) G.col(c) = columns[c];
   const SignConstrainedLsq lsq = solveSignConstrainedLsq(G, -gradient, nonnegative);
   report.residual = lsq.residual;
+  report.converged = lsq.converged;
   report.relative = report.residual / report.scale;
   report.pass = report.relative <= options.tolerance;
   return report;
@@ -92,7 +93,9 @@ std::string KktReport::summary() const {
   os << (pass ? "KKT pass" : "KKT FAIL") << ", worst relative residual " << worst << " at level " << worst_level << "\n";
   for (const KktLevelReport& l : levels)
     os << "  level " << l.level << ": residual " << l.residual << " (relative " << l.relative << "), ||w|| "
-       << l.violation << ", held rows above " << l.held_rows << (l.pass ? "" : "  <-- fails") << "\n";
+       << l.violation << ", held rows above " << l.held_rows
+       << (l.converged ? "" : " (multiplier search at its cap: the residual is an upper bound)")
+       << (l.pass ? "" : "  <-- fails") << "\n";
   return os.str();
 }
 

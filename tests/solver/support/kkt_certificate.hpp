@@ -34,6 +34,10 @@ struct KktLevelReport {
   double relative = 0;         ///< residual / scale
   double violation = 0;        ///< ||w_k|| at u
   int held_rows = 0;           ///< higher levels' rows at a bound (or frozen) at u
+  /// false: the multiplier search stopped at its iteration cap and the residual
+  /// is only an upper bound (still a pass below the tolerance; a failure is then
+  /// inconclusive, and the summary says so)
+  bool converged = true;
   bool pass = true;
 };
 

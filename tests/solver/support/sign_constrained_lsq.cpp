@@ -35,17 +35,29 @@ SignConstrainedLsq solveSignConstrainedLsq(const Eigen::Ref<const Eigen::MatrixX
   out.x = solveOnColumns(G, b, passive);
   const int cap = 3 * static_cast<int>(m) + 30;
   const double gradient_tolerance = 1e-13 * (1.0 + G.norm() * b.norm());
+  // A column whose least-squares value comes out <= 0 as soon as it enters
+  // (nearly in the span of the passive columns: the SVD drops that part) would
+  // leave at once and enter again forever; it is left out until x moves.
+  std::vector<bool> refused(m, false);
   while (true) {
-    if (++out.iterations > cap) { out.converged = false; break; }
     const Eigen::VectorXd gradient = G.transpose() * (b - G * out.x);
     Eigen::Index enter = -1;
     for (Eigen::Index j = 0; j < m; ++j)
-      if (nonnegative[j] && !passive[j] && gradient[j] > gradient_tolerance && (enter < 0 || gradient[j] > gradient[enter]))
+      if (nonnegative[j] && !passive[j] && !refused[j] && gradient[j] > gradient_tolerance &&
+          (enter < 0 || gradient[j] > gradient[enter]))
         enter = j;
     if (enter < 0) break;
     passive[enter] = true;
+    Eigen::VectorXd z = solveOnColumns(G, b, passive);
+    if (z[enter] <= 0.0) {
+      passive[enter] = false;
+      refused[enter] = true;
+      continue;  // at most m refusals before x moves: not counted
+    }
+    if (++out.iterations > cap) { out.converged = false; break; }
+    std::fill(refused.begin(), refused.end(), false);
     for (int inner = 0; inner <= static_cast<int>(m); ++inner) {  // restore feasibility (inner loop)
-      const Eigen::VectorXd z = solveOnColumns(G, b, passive);
+      if (inner > 0) z = solveOnColumns(G, b, passive);
       double alpha = 1.0;
       for (Eigen::Index j = 0; j < m; ++j)
         if (nonnegative[j] && passive[j] && z[j] < 0.0) alpha = std::min(alpha, out.x[j] / (out.x[j] - z[j]));

@@ -42,7 +42,8 @@ const char* kUsage =
     "  (equalities, rows at a bound within 1e-9 (1 + |bound|), violated rows): their\n"
     "  count, smallest / largest singular value, the smallest pivot of their QR in\n"
     "  priority order without pivoting (what the HCOD's rank test sees), |u_cold - u_ref|\n"
-    "  and its part along the weakest singular direction.\n"
+    "  and its part along the weakest singular direction; a note when a failed\n"
+    "  certificate is inconclusive (its multiplier search stopped at its cap).\n"
     "Then a summary line.\n"
     "\n"
     "Options:\n"
@@ -174,14 +175,20 @@ int main(int argc, char** argv) {
     kkt_fail_warm += !kw.pass;
     const bool failure = !ref_ok || !hcod_ok || !vc.agree || !vw.agree || !kr.pass || !kc.pass || !kw.pass;
     if (!failure && !all) continue;
+    auto inconclusive = [](const KktReport& k) {
+      for (const KktLevelReport& l : k.levels)
+        if (!l.pass && !l.converged) return true;
+      return false;
+    };
     const Eigen::VectorXd du = rc.u - rr.u;
     const HeldConditioning h = heldConditioning(p, rc.u, du);
     std::printf(
         "%5d ref %-14s cold %-4s warm %-4s kkt ref/cold/warm %.1e/%.1e/%.1e | held %d, sigma min/max %.1e, "
-        "min pivot %.1e | |du| %.2e, weak part %.2e%s\n",
+        "min pivot %.1e | |du| %.2e, weak part %.2e%s%s\n",
         i, toString(rr.status), vc.agree ? "=" : "DIFF", vw.agree ? "=" : "DIFF", kr.worst, kc.worst, kw.worst, h.rows,
         h.sigma_ratio, h.min_pivot, du.norm(), h.du_weak,
-        hcod_ok ? "" : (std::string(" (hcod cold ") + toString(rc.status) + ", warm " + toString(rw.status) + ")").c_str());
+        hcod_ok ? "" : (std::string(" (hcod cold ") + toString(rc.status) + ", warm " + toString(rw.status) + ")").c_str(),
+        inconclusive(kr) || inconclusive(kc) || inconclusive(kw) ? " (a failed certificate is inconclusive: its multiplier search hit its cap)" : "");
   }
   std::printf(
       "%d problems: ref not optimal %d; differ from ref: cold %d, warm %d; KKT failures: ref %d, cold %d, warm %d; "
