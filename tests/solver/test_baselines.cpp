@@ -281,12 +281,9 @@ TEST(Baselines, KktCertificateConvergesWithMoreHeldRowsThanVariables) {
   // once, and the certificate failed the cascade's and the HCOD's answer
   // (relative residual 1.9e-2) although both agree to 1e-11; with such columns
   // left out until x moves, it converges and both pass (9.2e-10).
-  std::vector<ProblemEntry> entries;
-  std::string error;
-  ASSERT_TRUE(readProblemFile(dataPath("certificate/paper_selfcollision_below_step896.jsonl"), entries, error)) << error;
-  ASSERT_EQ(entries.size(), 1u);
-  ASSERT_TRUE(entries[0].ok()) << entries[0].error->message;
-  const Problem& p = entries[0].problem;
+  Problem p;
+  std::string why;
+  ASSERT_TRUE(readOneProblem("certificate/paper_selfcollision_below_step896.jsonl", p, why)) << why;
   const Result cascade = CascadeSolver().solve(p);
   ASSERT_EQ(cascade.status, Status::Optimal) << cascade.message;
   SolverOptions options;

@@ -380,12 +380,9 @@ TEST(HcodWarmStart, LoopProblemWithABorderlineLexicographicMultiplier) {
   // the same problem must still be certified by the replay. It searched
   // again at every control step (9 iterations) when the certificates used
   // the search's threshold for the lexicographic rule.
-  std::vector<ProblemEntry> entries;
-  std::string error;
-  ASSERT_TRUE(readProblemFile(dataPath("loop_problems/talos_joint_at_limit.jsonl"), entries, error)) << error;
-  ASSERT_EQ(entries.size(), 1u);
-  ASSERT_TRUE(entries[0].ok()) << entries[0].error->message;
-  const Problem& p = entries[0].problem;
+  Problem p;
+  std::string why;
+  ASSERT_TRUE(readOneProblem("loop_problems/talos_joint_at_limit.jsonl", p, why)) << why;
   SolverOptions options;
   options.compute_multipliers = false;  // as in the control loop
   HcodSolver warm(options);
