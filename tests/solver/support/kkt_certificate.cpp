@@ -15,16 +15,10 @@ bool nearBound(double v, double bound, double tolerance) {
   return std::isfinite(bound) && std::abs(v - bound) <= tolerance * (1.0 + std::abs(bound));
 }
 
-/// Stationarity of one level: find multipliers for the rows of levels 0..last-1
-/// held at u such that gradient + sum A_j^T lambda_j = 0, with the signs of the header.
-KktLevelReport certifyLevel(const Problem& problem, const std::vector<Eigen::VectorXd>& w, int last,
-                            const Eigen::VectorXd& gradient, double scale, const Eigen::VectorXd& u,
-                            const KktOptions& options) {
-  KktLevelReport report;
-  report.level = last;
-  report.scale = scale;
-  std::vector<Eigen::VectorXd> columns;
-  std::vector<bool> nonnegative;
+/// heldRows, with the slacks at u (slacksAt) given.
+std::vector<HeldRow> heldRowsAt(const Problem& problem, const std::vector<Eigen::VectorXd>& w, int last,
+                                const Eigen::VectorXd& u, const KktOptions& options) {
+  std::vector<HeldRow> held;
   for (int j = 0; j < last; ++j) {
     const Level& L = problem.levels[j];
     for (int i = 0; i < L.rows(); ++i) {
@@ -33,14 +27,32 @@ KktLevelReport certifyLevel(const Problem& problem, const std::vector<Eigen::Vec
       const bool at_lower = nearBound(v, L.lb[i], options.active_tolerance);
       const bool frozen = L.isEquality(i) || (at_upper && at_lower) ||
                           (w[j][i] > 0 && !at_upper) || (w[j][i] < 0 && !at_lower);
-      if (frozen) { columns.push_back(L.A.row(i).transpose()); nonnegative.push_back(false); }
-      else if (at_upper) { columns.push_back(L.A.row(i).transpose()); nonnegative.push_back(true); }  // lambda >= 0
-      else if (at_lower) { columns.push_back(-L.A.row(i).transpose()); nonnegative.push_back(true); }  // lambda <= 0
+      if (frozen) held.push_back({j, i, 0});
+      else if (at_upper) held.push_back({j, i, 1});
+      else if (at_lower) held.push_back({j, i, -1});
     }
   }
-  report.held_rows = static_cast<int>(columns.size());
-  Eigen::MatrixXd G(problem.n, columns.size());
-  for (std::size_t c = 0; c < columns.size(); ++c) G.col(c) = columns[c];
+  return held;
+}
+
+/// Stationarity of one level: find multipliers for the rows of levels 0..last-1
+/// held at u such that gradient + sum A_j^T lambda_j = 0, with the signs of the header.
+KktLevelReport certifyLevel(const Problem& problem, const std::vector<Eigen::VectorXd>& w, int last,
+                            const Eigen::VectorXd& gradient, double scale, const Eigen::VectorXd& u,
+                            const KktOptions& options) {
+  KktLevelReport report;
+  report.level = last;
+  report.scale = scale;
+  const std::vector<HeldRow> held = heldRowsAt(problem, w, last, u, options);
+  Eigen::MatrixXd G(problem.n, held.size());
+  std::vector<bool> nonnegative(held.size());
+  for (std::size_t c = 0; c < held.size(); ++c) {
+    // lambda >= 0 at an upper bound, <= 0 at a lower one: the column carries the sign.
+    const double sign = held[c].side < 0 ? -1.0 : 1.0;
+    G.col(c) = sign * problem.levels[held[c].level].A.row(held[c].row).transpose();
+    nonnegative[c] = held[c].side != 0;
+  }
+  report.held_rows = static_cast<int>(held.size());
   const SignConstrainedLsq lsq = solveSignConstrainedLsq(G, -gradient, nonnegative);
   report.residual = lsq.residual;
   report.converged = lsq.converged;
@@ -57,6 +69,11 @@ double boundMagnitude(const Level& L, int i) {
 }
 
 }  // namespace
+
+std::vector<HeldRow> heldRows(const Problem& problem, const Eigen::Ref<const Eigen::VectorXd>& u, int last,
+                              const KktOptions& options) {
+  return heldRowsAt(problem, slacksAt(problem, u), last, u, options);
+}
 
 std::vector<Eigen::VectorXd> slacksAt(const Problem& problem, const Eigen::Ref<const Eigen::VectorXd>& u) {
   std::vector<Eigen::VectorXd> w(problem.levels.size());

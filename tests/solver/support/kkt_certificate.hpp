@@ -51,6 +51,19 @@ struct KktReport {
 
 KktReport checkKkt(const Problem& problem, const Eigen::Ref<const Eigen::VectorXd>& u, const KktOptions& options = {});
 
+/// A row of a higher level that the certificate holds at u: side 0 when it is
+/// an equality or frozen (violated at u, any multiplier sign), +1 / -1 when it
+/// is at its upper / lower bound (multiplier >= 0 / <= 0).
+struct HeldRow {
+  int level = 0, row = 0;
+  int side = 0;
+};
+
+/// The rows of levels 0..last-1 that checkKkt holds at u when it certifies
+/// level `last`, in priority order.
+std::vector<HeldRow> heldRows(const Problem& problem, const Eigen::Ref<const Eigen::VectorXd>& u, int last,
+                              const KktOptions& options = {});
+
 /// Violation of every row at u: a_i u - clamp(a_i u, lb_i, ub_i) (signed, as Result::w).
 std::vector<Eigen::VectorXd> slacksAt(const Problem& problem, const Eigen::Ref<const Eigen::VectorXd>& u);
 

@@ -38,12 +38,13 @@ const char* kUsage =
     "\n"
     "Prints one line per problem where a check fails or ref is not optimal:\n"
     "  step, ref status, cold / warm vs ref (= or DIFF), KKT worst relative residual\n"
-    "  of ref / cold / warm, then, at cold's point, the rows held above the last level\n"
-    "  (equalities, rows at a bound within 1e-9 (1 + |bound|), violated rows): their\n"
-    "  count, smallest / largest singular value, the smallest pivot of their QR in\n"
-    "  priority order without pivoting (what the HCOD's rank test sees), |u_cold - u_ref|\n"
-    "  and its part along the weakest singular direction; a note when a failed\n"
-    "  certificate is inconclusive (its multiplier search stopped at its cap).\n"
+    "  of ref / cold / warm, then, at cold's point, the rows that the certificate\n"
+    "  holds above the last level (equalities, violated rows, rows at a bound within\n"
+    "  1e-7 (1 + |bound|)): their count, smallest / largest singular value, the\n"
+    "  smallest pivot of their QR in priority order without pivoting (what the\n"
+    "  HCOD's rank test sees), |u_cold - u_ref| and its part along the weakest\n"
+    "  singular direction; a note when a failed certificate is inconclusive (its\n"
+    "  multiplier search stopped at its cap).\n"
     "Then a summary line.\n"
     "\n"
     "Options:\n"
@@ -66,22 +67,11 @@ struct HeldConditioning {
 
 HeldConditioning heldConditioning(const Problem& p, const Eigen::VectorXd& u, const Eigen::VectorXd& du) {
   HeldConditioning c;
-  std::vector<Eigen::Index> pick_level, pick_row;
-  for (std::size_t k = 0; k + 1 < p.levels.size(); ++k) {
-    const Level& L = p.levels[k];
-    for (Eigen::Index i = 0; i < L.rows(); ++i) {
-      const double a = L.A.row(i).dot(u);
-      const bool held = L.lb[i] == L.ub[i] || a <= L.lb[i] + 1e-9 * (1 + std::abs(L.lb[i])) ||
-                        a >= L.ub[i] - 1e-9 * (1 + std::abs(L.ub[i]));
-      if (!held) continue;
-      pick_level.push_back(static_cast<Eigen::Index>(k));
-      pick_row.push_back(i);
-    }
-  }
-  c.rows = static_cast<int>(pick_row.size());
+  const std::vector<HeldRow> held = heldRows(p, u, static_cast<int>(p.levels.size()) - 1);
+  c.rows = static_cast<int>(held.size());
   if (c.rows == 0) return c;
   Eigen::MatrixXd H(c.rows, p.n);
-  for (int r = 0; r < c.rows; ++r) H.row(r) = p.levels[pick_level[r]].A.row(pick_row[r]);
+  for (int r = 0; r < c.rows; ++r) H.row(r) = p.levels[held[r].level].A.row(held[r].row);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeFullV);
   const Eigen::VectorXd& s = svd.singularValues();
   const Eigen::Index rank_slots = std::min<Eigen::Index>(c.rows, p.n);
