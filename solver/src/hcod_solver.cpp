@@ -224,7 +224,10 @@ const Result& HcodSolver::solve(const Problem& problem) {
   res.u = ws_->u;
   res.iterations = ws_->iterations;
   if (!equality_only) {
-    if (status == Status::Optimal && options_.time_warm_start) rememberActiveSets(*ws_);
+    if (status == Status::Optimal && options_.time_warm_start) {
+      rememberActiveSets(*ws_);
+      ws_->u_previous = ws_->u;
+    }
     else if (status != Status::Optimal) reset();
   }
   if (equality_fast) detail::equalitySlacks(*ws_, res.w);

@@ -459,5 +459,48 @@ TEST(HcodWarmStart, ImplicitReplayGivesUpWhenViolatedRowsOutnumberItsGuesses) {
   }
 }
 
+/// Two variables: u2 <= 1 (a bound) and u2 - u1 <= 0 (a dense row) at the top
+/// level, a posture level u = t below. With t inside both the optimum is t
+/// and no row is held.
+Problem postureBehindTwoRows(const Eigen::Vector2d& t) {
+  Problem p;
+  p.n = 2;
+  Level limits("limits", 2);
+  limits.A = (Eigen::Matrix2d() << 0.0, 1.0, -1.0, 1.0).finished();
+  limits.lb = Eigen::Vector2d::Constant(-kInf);
+  limits.ub = Eigen::Vector2d(1.0, 0.0);
+  p.levels.push_back(limits);
+  Level posture("posture", 2);
+  posture.A = Eigen::Matrix2d::Identity();
+  posture.lb = t;
+  posture.ub = t;
+  p.levels.push_back(posture);
+  return p;
+}
+
+TEST(HcodWarmStart, ImplicitReplayGuessesTheRowCrossedFirstFromThePreviousOptimum) {
+  // Previous step: t = (1, 0), no row held. This step: t = (2, 5), whose
+  // projection (2, 1) holds the bound only. At the replayed point (t) the
+  // dense row is the more violated (3 against 2, relative to 1 + |bound|),
+  // but it holds at the optimum: guessed first, it costs a guess and then a
+  // release ({row 1}, {rows 0, 1}, {row 0}: 4 factorisations, measured before
+  // the guess took the first row crossed). On the segment from the previous
+  // optimum (1, 0) to (2, 5) the bound is crossed first (at 1/5, the dense row
+  // at 1/4): one guess, certified by the second factorisation.
+  HcodSolver warm;
+  HcodSolver cold(coldOptions());
+  ASSERT_EQ(warm.solve(postureBehindTwoRows(Eigen::Vector2d(1.0, 0.0))).status, Status::Optimal);
+  const Problem p = postureBehindTwoRows(Eigen::Vector2d(2.0, 5.0));
+  const Result& rw = warm.solve(p);
+  const Result& rc = cold.solve(p);
+  ASSERT_EQ(sameResult(p, rw, rc), "");
+  EXPECT_NEAR(rw.u[0], 2.0, 1e-12);
+  EXPECT_NEAR(rw.u[1], 1.0, 1e-12);
+  ASSERT_EQ(rw.active[0].size(), 1u);
+  EXPECT_EQ(rw.active[0][0].row, 0);
+  EXPECT_EQ(rw.warm_start, WarmStart::CertifiedImplicit);
+  EXPECT_EQ(rw.iterations, 2) << "one factorisation for the remembered set, one for the guess";
+}
+
 }  // namespace
 }  // namespace hqp::test

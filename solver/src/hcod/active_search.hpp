@@ -60,10 +60,12 @@ class ActiveSearch {
   void solveHierarchical(int identity_block);
   /// Every stage's tests on that factorisation (as certifyImplicit).
   bool certifyHierarchical(int identity_block, int& release);
-  /// The row outside the own blocks of levels < `levels` most violated at ws.u
-  /// (relative to 1 + |bound|, beyond the feasibility tolerance), or -1;
-  /// `violated` receives how many such rows there are.
-  int mostViolatedRow(int levels, int& violated) const;
+  /// Among the rows outside the own blocks of levels < `levels` violated at
+  /// ws.u (relative to 1 + |bound|, beyond the feasibility tolerance), the
+  /// one crossed first on the segment from the previous solve's optimum
+  /// (ws.u_previous) to ws.u, the most violated among rows crossed at once;
+  /// -1 when none is violated. `violated` receives how many there are.
+  int firstCrossedRow(int levels, int& violated) const;
   /// Guesses (rows added or released) the implicit replay may try.
   static constexpr int kImplicitGuesses = 4;
   /// Appends the remembered rows of block b (levels <= max_level) that still
@@ -75,7 +77,7 @@ class ActiveSearch {
   /// `levels` when there is none.
   int firstInfeasibleLevel(int levels) const;
   /// Row g's violation at ws.u relative to 1 + |bound| (0 for own rows, which
-  /// may keep a slack): what firstInfeasibleLevel and mostViolatedRow test.
+  /// may keep a slack): what firstInfeasibleLevel and firstCrossedRow test.
   double heldRowViolation(int g) const;
   void clearBlocksFrom(int first_block);
   /// A stage's start: its own rows (eq. 45) and its blocks, with the guess of

@@ -81,16 +81,21 @@ bool ActiveSearch::replayImplicitBasis() {
     const bool signs = hierarchical ? certifyHierarchical(identity_block, release)
                                     : certifyImplicit(slots, identity_block, release);
     int violated = 0;
-    const int add = mostViolatedRow(p, violated);
+    const int add = firstCrossedRow(p, violated);
     ws_.t_warm += usSince(t1);
     if (signs && add < 0) {
       implicit_certified_ = true;
       return true;
     }
-    // Each violated row needs a guess of its own (and a wrong sign one more):
-    // when the guesses left cannot cover them, the set has changed too much
-    // for this replay, and its factorisations would be spent for nothing.
-    if (guesses + violated + (signs ? 0 : 1) > kImplicitGuesses) break;
+    // Violated rows of distinct joints each need a guess of their own (and a
+    // wrong sign one more): when the remembered set's point violates more
+    // rows than there are guesses, the set has changed too much for this
+    // replay, and its factorisations would be spent for nothing. After a
+    // guess that count says less: rows that the point only overshot because
+    // the first crossed row was not held yet drop out once it is (one guess
+    // can clear several), so then only the sign failures are counted so.
+    const int needed = guesses == 0 || !signs ? violated + (signs ? 0 : 1) : 1;
+    if (guesses + needed > kImplicitGuesses) break;
     if (!signs) {
       if (release < 0) break;  // an own row on the wrong side of its bound
       RowInfo& r = ws_.rows[release];
@@ -122,20 +127,35 @@ bool ActiveSearch::replayImplicitBasis() {
   return false;
 }
 
-int ActiveSearch::mostViolatedRow(int levels, int& violated) const {
-  int worst = -1;
-  double worst_v = opt_.feasibility_tolerance;
+int ActiveSearch::firstCrossedRow(int levels, int& violated) const {
+  // The primal search's ratio test on the segment from the previous optimum
+  // (feasible for the previous problem, close to feasible for this one) to
+  // the replayed point: the row met first is the one a search from there
+  // would activate first. The most violated row at the replayed point can be
+  // one that the point overshoots only because that row is not held yet:
+  // guessed first, it costs a guess and a release (2026-12-21: humanoid
+  // step 40, most violated 21, 20, 19; first crossed 20, 21, 7, the optimal
+  // set).
+  int first = -1;
+  double first_s = 2.0, first_v = 0.0;
   violated = 0;
   for (int g = 0; g < ws_.level_offset[levels]; ++g) {
     const double v = heldRowViolation(g);
     if (v <= opt_.feasibility_tolerance) continue;
     ++violated;
-    if (v > worst_v) {
-      worst = g;
-      worst_v = v;
+    const RowInfo& r = ws_.rows[g];
+    const double au = ws_.rowDot(g, ws_.u), a0 = ws_.rowDot(g, ws_.u_previous);
+    const bool below = au < r.lb;
+    const double bound = below ? r.lb : r.ub;
+    // Violated at the previous optimum too (the bound moved): crossed at 0.
+    const double s = (below ? a0 <= bound : a0 >= bound) ? 0.0 : (bound - a0) / (au - a0);
+    if (s < first_s - 1e-12 || (s <= first_s + 1e-12 && v > first_v)) {
+      first = g;
+      first_s = s;
+      first_v = v;
     }
   }
-  return worst;
+  return first;
 }
 
 int ActiveSearch::factorImplicit(int identity_block, bool& target_done) {

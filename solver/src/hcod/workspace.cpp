@@ -55,6 +55,7 @@ bool Workspace::resize(const Problem& p) {
     blocks.assign(2 * L + 1, Block{});
     for (Block& B : blocks) B.L.resize(n, n + 1);  // one spare column for appendHardRow
     u.resize(n);
+    u_previous.setZero(n);
     ustar.resize(n);
     d.resize(n);
     g.resize(n);

@@ -104,6 +104,9 @@ class Workspace {
 
   // --- iterates and scratch ---
   Eigen::VectorXd u, ustar, d, g, yseg, scratch_n, hh_essential, hh_work;
+  /// The last optimum remembered with the active sets (time warm start): where
+  /// the implicit replay's guesses look for the first row crossed.
+  Eigen::VectorXd u_previous;
   Eigen::VectorXd res, sres, lam_rows;
   /// Coordinates of a block's rows while it is built; row-major: the
   /// reduction works row by row (eq. 19).
