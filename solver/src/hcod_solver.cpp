@@ -227,8 +227,9 @@ const Result& HcodSolver::solve(const Problem& problem) {
     if (status == Status::Optimal && options_.time_warm_start) {
       rememberActiveSets(*ws_);
       ws_->u_previous = ws_->u;
+    } else if (status != Status::Optimal) {
+      reset();
     }
-    else if (status != Status::Optimal) reset();
   }
   if (equality_fast) detail::equalitySlacks(*ws_, res.w);
   else workspaceSlacks(*ws_, res.u, res.w);

@@ -93,7 +93,7 @@ bool ActiveSearch::replayImplicitBasis() {
     // replay, and its factorisations would be spent for nothing. After a
     // guess that count says less: rows that the point only overshot because
     // the first crossed row was not held yet drop out once it is (one guess
-    // can clear several), so then only the sign failures are counted so.
+    // can clear several), so then it stops the replay only on a sign failure.
     const int needed = guesses == 0 || !signs ? violated + (signs ? 0 : 1) : 1;
     if (guesses + needed > kImplicitGuesses) break;
     if (!signs) {
