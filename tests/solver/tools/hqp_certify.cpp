@@ -42,8 +42,9 @@ const char* kUsage =
     "  holds above the last level (equalities, violated rows, rows at a bound within\n"
     "  1e-7 (1 + |bound|)): their count, smallest / largest singular value, the\n"
     "  smallest pivot of their QR in priority order without pivoting (what the\n"
-    "  HCOD's rank test sees), |u_cold - u_ref| and its part along the weakest\n"
-    "  singular direction; a note when a failed certificate is inconclusive (its\n"
+    "  HCOD's rank test sees), |u_cold - u_ref| and its part along the right\n"
+    "  singular vector of that smallest singular value, then |u_warm - u_ref|;\n"
+    "  a note when a failed certificate is inconclusive (its\n"
     "  multiplier search stopped at its cap).\n"
     "Then a summary line.\n"
     "\n"
@@ -62,7 +63,7 @@ struct HeldConditioning {
   int rows = 0;
   double sigma_ratio = 0;  ///< smallest / largest singular value
   double min_pivot = 0;    ///< smallest |R_ii| of the QR of the held rows (as columns), priority order
-  double du_weak = 0;      ///< |v^T du|, v the weakest right singular vector
+  double du_weak = 0;      ///< |v^T du|, v the right singular vector of the smallest singular value above
 };
 
 HeldConditioning heldConditioning(const Problem& p, const Eigen::VectorXd& u, const Eigen::VectorXd& du) {
@@ -76,7 +77,7 @@ HeldConditioning heldConditioning(const Problem& p, const Eigen::VectorXd& u, co
   const Eigen::VectorXd& s = svd.singularValues();
   const Eigen::Index rank_slots = std::min<Eigen::Index>(c.rows, p.n);
   c.sigma_ratio = s[0] > 0 ? s[rank_slots - 1] / s[0] : 0.0;
-  c.du_weak = std::abs(svd.matrixV().col(p.n - 1).dot(du));
+  c.du_weak = std::abs(svd.matrixV().col(rank_slots - 1).dot(du));
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(H.transpose());
   c.min_pivot = qr.matrixQR().diagonal().head(rank_slots).cwiseAbs().minCoeff();
   return c;
@@ -174,9 +175,9 @@ int main(int argc, char** argv) {
     const HeldConditioning h = heldConditioning(p, rc.u, du);
     std::printf(
         "%5d ref %-14s cold %-4s warm %-4s kkt ref/cold/warm %.1e/%.1e/%.1e | held %d, sigma min/max %.1e, "
-        "min pivot %.1e | |du| %.2e, weak part %.2e%s%s\n",
+        "min pivot %.1e | |du| %.2e, weak part %.2e | warm |du| %.2e%s%s\n",
         i, toString(rr.status), vc.agree ? "=" : "DIFF", vw.agree ? "=" : "DIFF", kr.worst, kc.worst, kw.worst, h.rows,
-        h.sigma_ratio, h.min_pivot, du.norm(), h.du_weak,
+        h.sigma_ratio, h.min_pivot, du.norm(), h.du_weak, (rw.u - rr.u).norm(),
         hcod_ok ? "" : (std::string(" (hcod cold ") + toString(rc.status) + ", warm " + toString(rw.status) + ")").c_str(),
         inconclusive(kr) || inconclusive(kc) || inconclusive(kw) ? " (a failed certificate is inconclusive: its multiplier search hit its cap)" : "");
   }
