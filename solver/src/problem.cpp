@@ -3,6 +3,10 @@
 #include <cmath>
 #include <sstream>
 
+#if defined(__unix__) || defined(__APPLE__)
+#include <unistd.h>
+#endif
+
 namespace hqp {
 
 void Level::addRow(const Eigen::Ref<const Eigen::RowVectorXd>& a, double lower, double upper,
@@ -48,6 +52,33 @@ std::string where(const Problem& p, int k) {
   if (!p.levels[k].name.empty()) os << " (\"" << p.levels[k].name << "\")";
   return os.str();
 }
+
+/// This machine's physical memory in bytes (0 when it cannot be told).
+double physicalMemoryBytes() {
+#if defined(__unix__) || defined(__APPLE__)
+  static const double bytes = [] {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+  }();
+  return bytes;
+#else
+  return 0.0;
+#endif
+}
+
+/// The HCOD solver's workspace in bytes (the largest of the methods'), from its
+/// sizing in hcod/workspace.cpp: eight n x n matrices (the basis Y and the
+/// scratch of its reflections), per block an n x n L and a W of up to rows x
+/// rows, and about eight copies of the rows (rows x n; n x n at least for
+/// the implicit replay's two).
+double workspaceBytesEstimate(const Problem& p) {
+  const double n = p.n;
+  double rows = 0;
+  for (const Level& L : p.levels) rows += static_cast<double>(L.A.rows());
+  const double blocks = 2.0 * static_cast<double>(p.levels.size()) + 1.0;
+  return 8.0 * (8.0 * n * n + blocks * (n * n + rows * rows) + 2.0 * std::max(rows, n) * n + 6.0 * rows * n);
+}
+
 }  // namespace
 
 std::optional<ValidationError> validate(const Problem& p, bool check_entries) {
@@ -61,6 +92,15 @@ std::optional<ValidationError> validate(const Problem& p, bool check_entries) {
   };
   if (p.n < 1) return fail(-1, -1, "n", "must be at least 1, got " + std::to_string(p.n));
   if (p.levels.empty()) return fail(-1, -1, "levels", "a problem needs at least one level");
+  // A size no allocation can serve is refused here, with its reason, instead
+  // of failing inside the solver (std::bad_alloc) or being killed for memory.
+  if (const double need = workspaceBytesEstimate(p), have = physicalMemoryBytes(); have > 0 && need > have) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "n = " << p.n << " needs about " << need / 1e9 << " GB of solver workspace (n x n matrices per level), more than this machine's "
+       << have / 1e9 << " GB of memory";
+    return fail(-1, -1, "n", os.str());
+  }
   for (int k = 0; k < static_cast<int>(p.levels.size()); ++k) {
     const Level& L = p.levels[k];
     const Eigen::Index m = L.A.rows();

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -227,9 +228,19 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < entries.size(); ++k) {
       if (!entries[k].ok()) continue;  // an invalid problem never reaches the solver
       if (!o.warm_start) solver->reset();
-      const hqp::Result& r = solver->solve(entries[k].problem);
-      times[k].push_back(r.timings.total_us);
-      if (pass == 0) results[k] = r;
+      try {
+        const hqp::Result& r = solver->solve(entries[k].problem);
+        times[k].push_back(r.timings.total_us);
+        if (pass == 0) results[k] = r;
+      } catch (const std::bad_alloc&) {
+        // validate() refuses sizes beyond this machine's memory; a tighter
+        // limit (ulimit -v, a container) can still fail an allocation. The
+        // problem is refused and a fresh solver (its workspace may be half
+        // sized) goes on with the others.
+        entries[k].error = hqp::ValidationError{
+            -1, -1, "n", "field \"n\": out of memory while solving it (n = " + std::to_string(entries[k].problem.n) + ")"};
+        solver = hqp::makeSolver(o.method, solver_options);
+      }
     }
   }
 

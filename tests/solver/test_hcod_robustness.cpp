@@ -170,6 +170,28 @@ TEST(HcodRobustness, ValidationErrorCarriesLevelRowAndField) {
   EXPECT_NE(solver.solve(p).message.find("task"), std::string::npos) << solver.solve(p).message;
 }
 
+TEST(HcodRobustness, AWorkspaceLargerThanTheMachineIsRefused) {
+  // n = 2,000,000 needs n x n matrices of 32 TB each: refused with the reason,
+  // no std::bad_alloc, and the solver goes on.
+  Problem huge;
+  huge.n = 2000000;
+  huge.levels.emplace_back("empty", huge.n);
+  const auto error = validate(huge);
+  ASSERT_TRUE(error.has_value());
+  EXPECT_EQ(error->field, "n");
+  EXPECT_NE(error->message.find("GB of memory"), std::string::npos) << error->message;
+  HcodSolver solver;
+  Status status = Status::Optimal;
+  EXPECT_NO_THROW(status = solver.solve(huge).status);
+  EXPECT_EQ(status, Status::InvalidInput);
+  EXPECT_EQ(solver.solve(validProblem()).status, Status::Optimal);
+  // The sizes the solver is for pass.
+  Problem big;
+  big.n = 200;
+  big.levels.emplace_back("empty", big.n);
+  EXPECT_FALSE(validate(big).has_value());
+}
+
 TEST(HcodRobustness, InvalidInputAmidAWarmTrajectory) {
   // A warm-started solver meeting a bad problem mid-trajectory refuses it and
   // continues with correct results.

@@ -266,6 +266,8 @@ TEST(HlspIo, BadInputsNameLevelRowAndField) {
       {"lb_wrong_length", 1, -1, "lb", "has 2 entries for 1 rows"},
       {"ub_not_number", 0, 1, "ub", R"(row 1, field "ub": expected a number or null, got boolean true)"},
       {"row_ids_not_integer", 1, 0, "row_ids", R"(expected an integer, got string "a")"},
+      {"row_ids_duplicate", 0, 2, "row_ids", R"(level 0 ("bounds"), row 2, field "row_ids": id 7 is also the id of row 0)"},
+      {"n_too_large", -1, -1, "n", "n = 2000000 needs about"},
       {"n_zero", -1, -1, "n", R"(field "n": must be at least 1, got 0)"},
       {"n_not_integer", -1, -1, "n", "expected an integer, got number 2.5"},
       {"missing_format", -1, -1, "format", "missing field"},

@@ -202,7 +202,7 @@ TEST(HqpSolveCli, EveryBadInputFileIsRefusedWithExit2) {
                            "infinite_in_A.json", "missing_A.json", "missing_ub.json", "lb_wrong_length.json",
                            "ub_not_number.json", "row_ids_not_integer.json", "n_zero.json", "n_not_integer.json",
                            "missing_format.json", "wrong_format.json", "missing_n.json", "no_levels.json",
-                           "broken_pretty.json"}) {
+                           "broken_pretty.json", "n_too_large.json", "row_ids_duplicate.json"}) {
     SCOPED_TRACE(file);
     const CliRun r = hqpSolve(quoted(badInput(file)));
     EXPECT_EQ(r.rc, 2);
@@ -214,6 +214,50 @@ TEST(HqpSolveCli, EveryBadInputFileIsRefusedWithExit2) {
                          lines[0].message.find("not valid JSON") != std::string::npos;
     EXPECT_TRUE(located) << lines[0].message;
   }
+}
+
+TEST(HqpSolveCli, SizesAndIdsItCannotServeAreRefusedWithTheirReason) {
+  // A workspace larger than the machine's memory: refused before any allocation.
+  CliRun r = hqpSolve(quoted(badInput("n_too_large.json")));
+  EXPECT_EQ(r.rc, 2);
+  std::vector<hqp::Solution> lines = parseLines(r.out);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].message.find("n = 2000000 needs about"), std::string::npos) << lines[0].message;
+  EXPECT_NE(lines[0].message.find("GB of memory"), std::string::npos) << lines[0].message;
+  // Two rows with one id: the row and the other row are named.
+  r = hqpSolve(quoted(badInput("row_ids_duplicate.json")));
+  EXPECT_EQ(r.rc, 2);
+  lines = parseLines(r.out);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].message.find("row 2, field \"row_ids\": id 7 is also the id of row 0"), std::string::npos)
+      << lines[0].message;
+}
+
+TEST(HqpSolveCli, AnAllocationThatFailsRefusesThatProblemOnly) {
+  // Under a 1 GB address-space limit, n = 4000 passes the memory check (it is
+  // against the machine's memory) but its workspace cannot be allocated: that
+  // problem is refused, the next one is solved, the tool exits 2, no abort.
+  const std::string file = tempPath(".jsonl");
+  {
+    std::ofstream f(file);
+    f << R"({"format":"hlsp/1","name":"big","n":4000,"levels":[{"name":"empty","A":[],"lb":[],"ub":[]}]})" << "\n"
+      << R"({"format":"hlsp/1","name":"small","n":2,"levels":[{"name":"l","A":[[1,0]],"lb":[0.5],"ub":[1]}]})" << "\n";
+  }
+  const std::string out = tempPath(".out");
+  const std::string command =
+      "ulimit -v 1000000 && \"" + std::string(HQP_SOLVE_EXE) + "\" " + quoted(file) + " > " + quoted(out) + " 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::vector<hqp::Solution> lines = parseLines(slurp(out));
+  std::remove(file.c_str());
+  std::remove(out.c_str());
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].status, "invalid_input");
+  EXPECT_NE(lines[0].message.find("out of memory"), std::string::npos) << lines[0].message;
+  EXPECT_EQ(lines[1].status, "optimal");
+  ASSERT_EQ(lines[1].x.size(), 2);
+  EXPECT_NEAR(lines[1].x[0], 0.5, 1e-12);
 }
 
 // Violation of each row, v_i = max(lb_i - a_i x, 0, a_i x - ub_i), per level.

@@ -24,6 +24,8 @@ struct Level {
   /// Optional stable identifiers of the rows (same length as lb), used to carry
   /// the active set across solves when rows appear or disappear (a collision
   /// pair coming into range). Empty: rows are identified by their index.
+  /// Unique within the level (the file reader refuses duplicates; the solver
+  /// matches an id to the first row that has it).
   std::vector<std::int64_t> row_ids;
 
   Level() = default;
@@ -56,7 +58,9 @@ struct ValidationError {
   std::string message;
 };
 
-/// Checks sizes, NaN/inf in A, NaN in bounds, lb > ub, lb = +inf, ub = -inf.
+/// Checks sizes, NaN/inf in A, NaN in bounds, lb > ub, lb = +inf, ub = -inf,
+/// and that the solvers' workspace for n and the row count (about ten n x n
+/// matrices) fits in this machine's memory.
 /// With check_entries = false, everything but the entries of A (a caller that
 /// reads A anyway can see a non-finite entry in its row norms, then call again).
 std::optional<ValidationError> validate(const Problem& problem, bool check_entries = true);

@@ -1,5 +1,6 @@
 // Problem files (format "hlsp/1"): parsing with messages that name level, row
 // and field, single-object or JSON Lines files, and a one-line writer.
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -234,6 +235,16 @@ Level readLevel(const json& v, int k, int n) {
     if (static_cast<int>(it->size()) != m)
       refuse(at, "row_ids", "has " + std::to_string(it->size()) + " entries for " + std::to_string(m) + " rows of A");
     for (int i = 0; i < m; ++i) level.row_ids.push_back(toInteger((*it)[i], Where{k, level.name, i}, "row_ids"));
+    // Ids carry the active set from one problem to the next (a row found by its
+    // id): two rows with one id would make that ambiguous.
+    std::vector<std::pair<std::int64_t, int>> sorted;
+    sorted.reserve(m);
+    for (int i = 0; i < m; ++i) sorted.emplace_back(level.row_ids[i], i);
+    std::sort(sorted.begin(), sorted.end());
+    for (int i = 1; i < m; ++i)
+      if (sorted[i].first == sorted[i - 1].first)
+        refuse(Where{k, level.name, sorted[i].second}, "row_ids",
+               "id " + std::to_string(sorted[i].first) + " is also the id of row " + std::to_string(sorted[i - 1].second));
   }
   return level;
 }
