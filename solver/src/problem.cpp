@@ -1,5 +1,6 @@
 #include "hqp/problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
