@@ -26,18 +26,13 @@ export HQP_DDS_PROFILE=hqp_udp_loopback
 pids+=($!)
 "$record" --domain "$domain" --namespace "$ns" --topics robot_state --output "$tmp/rec.jsonl" \
   --max-samples 50 --duration 20 2>"$tmp/record.log" || { echo "FAIL: no samples over UDP (logs in $tmp)"; exit 1; }
-# The capture file lags the wire: the capture process writes it through a buffer, and a
-# capture stopped right after the recorder's 50th sample once held only 17 DATA frames (CI,
-# 2026-12-22). The writer keeps publishing until the file itself shows 50 (bounded: 20 s).
-data_frames() { tshark -r "$tmp/rtps.pcap" -Y "rtps.sm.id == 0x15" 2>/dev/null | wc -l; }
-for _ in $(seq 100); do [ "$(data_frames)" -ge 50 ] && break; sleep 0.2; done
 kill -TERM "${pids[1]}"; wait "${pids[1]}" 2>/dev/null
-kill -INT "${pids[0]}"; wait "${pids[0]}" 2>/dev/null  # as Ctrl-C: tshark closes the file
+kill -TERM "${pids[0]}"; wait "${pids[0]}" 2>/dev/null
 pids=()
 
 topics=$(tshark -r "$tmp/rtps.pcap" -Y rtps.param.topicName -T fields -e rtps.param.topicName -e rtps.param.typeName 2>/dev/null | sort -u)
 echo "topics seen by tshark:"; echo "$topics" | sed 's/^/  /'
-data=$(data_frames)   # DATA submessages
+data=$(tshark -r "$tmp/rtps.pcap" -Y "rtps.sm.id == 0x15" 2>/dev/null | wc -l)   # DATA submessages
 echo "RTPS DATA frames: $data"
 fail=0
 echo "$topics" | grep -q "rt/$ns/robot_state.*hqp_msgs::msg::dds_::RobotState_" || { echo "FAIL: topic/type not seen"; fail=1; }
