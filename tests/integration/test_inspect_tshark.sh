@@ -11,6 +11,14 @@ domain="$1" record="$5" test_pub="$8"
 ns="tshark_$$"
 tmp="$(mktemp -d /tmp/hqp_it_tshark.XXXXXX)"
 command -v tshark >/dev/null || { echo "SKIP: tshark not installed (launch_scripts/install_deps.sh)"; exit 77; }
+# RTPS is found by a heuristic dissector, and tshark tries dissectors registered on a port
+# first: when Fast DDS's sending socket got an ephemeral port that one claims (47000, "HCrt",
+# in a CI run of 2026-12-22: 17 of 106 DATA submessages decoded), its packets were not read as
+# RTPS. The heuristic goes first; that run's capture is kept and checked here.
+rtps_of() { local f="$1"; shift; tshark -o udp.try_heuristic_first:TRUE -r "$f" "$@" 2>/dev/null; }
+stored="$(dirname "$0")/../data/pcap/rtps_sender_port_47000.pcap"
+stored_data=$(rtps_of "$stored" -Y "rtps.sm.id == 0x15" | wc -l)
+[ "$stored_data" -eq 106 ] || { echo "FAIL: the stored capture decodes $stored_data DATA submessages, not 106"; exit 1; }
 base=$((7400 + 250 * domain))
 pids=()
 trap 'for p in "${pids[@]}"; do kill -TERM $p 2>/dev/null; done; wait 2>/dev/null; fastdds shm clean >/dev/null 2>&1' EXIT
@@ -30,9 +38,10 @@ kill -TERM "${pids[1]}"; wait "${pids[1]}" 2>/dev/null
 kill -TERM "${pids[0]}"; wait "${pids[0]}" 2>/dev/null
 pids=()
 
-topics=$(tshark -r "$tmp/rtps.pcap" -Y rtps.param.topicName -T fields -e rtps.param.topicName -e rtps.param.typeName 2>/dev/null | sort -u)
+rtps() { rtps_of "$tmp/rtps.pcap" "$@"; }
+topics=$(rtps -Y rtps.param.topicName -T fields -e rtps.param.topicName -e rtps.param.typeName | sort -u)
 echo "topics seen by tshark:"; echo "$topics" | sed 's/^/  /'
-data=$(tshark -r "$tmp/rtps.pcap" -Y "rtps.sm.id == 0x15" 2>/dev/null | wc -l)   # DATA submessages
+data=$(rtps -Y "rtps.sm.id == 0x15" | wc -l)   # DATA submessages
 echo "RTPS DATA frames: $data"
 fail=0
 echo "$topics" | grep -q "rt/$ns/robot_state.*hqp_msgs::msg::dds_::RobotState_" || { echo "FAIL: topic/type not seen"; fail=1; }
