@@ -47,6 +47,16 @@ double numberOrExit(const std::string& flag, const std::string& text) {
   return v;
 }
 
+/// numberOrExit, and >= 0 (a distance: a negative one listed no pair and said nothing).
+double nonNegativeOrExit(const std::string& flag, const std::string& text) {
+  const double v = numberOrExit(flag, text);
+  if (v < 0) {
+    std::cerr << "hqp-model: " << flag << ": must be >= 0, got " << text << "\n";
+    std::exit(2);
+  }
+  return v;
+}
+
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -104,10 +114,10 @@ int main(int argc, char** argv) {
     else if (a == "--q") q_arg = value();
     else if (a == "--frames") frames_arg = value();
     else if (a == "--pairs") pairs_arg = value();
-    else if (a == "--margin") margin = numberOrExit(a, value());
+    else if (a == "--margin") margin = nonNegativeOrExit(a, value());
     else if (a == "--obstacles") obstacles = value();
     else if (a == "--package-dir") copt.package_dirs.push_back(value());
-    else if (a == "--hull-tolerance") copt.hull_tolerance = 1e-3 * numberOrExit(a, value());
+    else if (a == "--hull-tolerance") copt.hull_tolerance = 1e-3 * nonNegativeOrExit(a, value());
     else if (a == "--json") as_json = true;
     else { std::cerr << "hqp-model: unknown option '" << a << "'\n" << kUsage; return 2; }
   }
@@ -163,7 +173,10 @@ int main(int argc, char** argv) {
     // Configuration.
     Eigen::VectorXd q;
     if (q_arg == "neutral") q = m.neutralConfiguration();
-    else if (q_arg.find_first_of("0123456789") == 0 || q_arg[0] == '-' || q_arg[0] == '.') {
+    // Values when it has a comma or starts like a number ("nan,0,..." is values, and
+    // refused as such); otherwise the name of a group_state.
+    else if (q_arg.find(',') != std::string::npos || q_arg.find_first_of("0123456789") == 0 || q_arg[0] == '-' ||
+             q_arg[0] == '.') {
       const auto items = split(q_arg, ',');
       if (static_cast<int>(items.size()) != m.nq)
         throw std::runtime_error("--q has " + std::to_string(items.size()) + " values, the model needs nq = " +

@@ -106,6 +106,15 @@ TEST(HqpModel, ErrorsExitNonZeroNamingTheCulprit) {
   r = runCli(planar + " --q 0.1,0.2", true);  // nq is 3
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.out.find("nq = 3"), std::string::npos) << r.out;
+  r = runCli(planar + " --q nan,0.2,0.3", true);  // values, not a group_state's name
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("--q value 0: expected a number, got 'nan'"), std::string::npos) << r.out;
+  r = runCli(planar + " --q neutral --margin -0.1", true);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("--margin: must be >= 0"), std::string::npos) << r.out;
+  r = runCli(planar + " --hull-tolerance -2", true);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("--hull-tolerance: must be >= 0"), std::string::npos) << r.out;
   r = runCli(planar + " --obstacles '" + test::dataDir() + "/obstacles_bad_type.json'", true);
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.out.find("obstacles_bad_type.json"), std::string::npos) << r.out;
