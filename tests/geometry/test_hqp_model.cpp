@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "hqp/geometry/kinematics.hpp"
 #include "hqp/geometry/srdf.hpp"
@@ -106,15 +107,16 @@ TEST(HqpModel, ErrorsExitNonZeroNamingTheCulprit) {
   r = runCli(planar + " --q 0.1,0.2", true);  // nq is 3
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.out.find("nq = 3"), std::string::npos) << r.out;
-  r = runCli(planar + " --q nan,0.2,0.3", true);  // values, not a group_state's name
-  EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.out.find("--q value 0: expected a number, got 'nan'"), std::string::npos) << r.out;
-  r = runCli(planar + " --q neutral --margin -0.1", true);
-  EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.out.find("--margin: must be >= 0"), std::string::npos) << r.out;
-  r = runCli(planar + " --hull-tolerance -2", true);
-  EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.out.find("--hull-tolerance: must be >= 0"), std::string::npos) << r.out;
+  // Bad flag values: exit 2, the flag named.
+  const std::pair<std::string, std::string> bad_values[] = {
+      {" --q nan,0.2,0.3", "--q value 0: expected a number, got 'nan'"},  // values, not a group_state's name
+      {" --q neutral --margin -0.1", "--margin: must be >= 0"},
+      {" --hull-tolerance -2", "--hull-tolerance: must be >= 0"}};
+  for (const auto& [args, says] : bad_values) {
+    r = runCli(planar + args, true);
+    EXPECT_EQ(r.rc, 2) << args;
+    EXPECT_NE(r.out.find(says), std::string::npos) << r.out;
+  }
   r = runCli(planar + " --obstacles '" + test::dataDir() + "/obstacles_bad_type.json'", true);
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.out.find("obstacles_bad_type.json"), std::string::npos) << r.out;
