@@ -3,6 +3,9 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <new>
+#include <string>
 
 #include "hcod/active_search.hpp"
 #include "hcod/equality_fast_path.hpp"
@@ -171,19 +174,30 @@ const Result& HcodSolver::solve(const Problem& problem) {
   Result& res = ws_->result;
   res.message.clear();
   auto refuse = [&](const ValidationError& error) -> const Result& {
-    res.status = Status::InvalidInput;
-    res.message = error.message;
-    res.iterations = 0;
-    res.warm_start = WarmStart::Cold;
-    res.timings = {};
+    Result& r = ws_->result;  // not res: a failed sizing replaces the workspace
+    r.status = Status::InvalidInput;
+    r.message = error.message;
+    r.iterations = 0;
+    r.warm_start = WarmStart::Cold;
+    r.timings = {};
     reset();
-    return res;
+    return r;
   };
   // A's entries are seen in the row norms prepareRows computes anyway (one
   // pass over A instead of two); validate() words a non-finite one below.
   // (The full check words the first error in problem order.)
   if (validate(problem, /*check_entries=*/false)) return refuse(*validate(problem));
-  ws_->resize(problem);
+  try {
+    ws_->resize(problem);
+  } catch (const std::bad_alloc&) {
+    // validate() refuses a workspace beyond the machine's memory; a tighter
+    // limit (ulimit -v, a container) can still fail an allocation here. The
+    // half-sized workspace is replaced by an empty one.
+    ws_ = std::make_unique<HcodWorkspace>();
+    return refuse(ValidationError{-1, -1, "n",
+                                  "field \"n\": out of memory while sizing the solver's workspace for n = " +
+                                      std::to_string(problem.n)});
+  }
   ws_->problem = &problem;
   ws_->t_decomposition = 0;
   ws_->t_warm = 0;

@@ -135,6 +135,7 @@ hqp::Solution solvedLine(const hqp::ProblemEntry& entry, const hqp::Result& resu
                          double solve_us) {
   hqp::Solution s = hqp::solutionFromResult(entry.name, result, method);
   s.solve_us = solve_us;
+  if (result.status == hqp::Status::InvalidInput) s.message = "line " + std::to_string(entry.line) + ": " + s.message;
   const bool x_usable = s.x.size() == entry.problem.n;
   if (result.status == hqp::Status::Optimal && !(x_usable && s.x.allFinite())) {
     s.status = hqp::toString(hqp::Status::NumericalError);
@@ -233,10 +234,10 @@ int main(int argc, char** argv) {
         times[k].push_back(r.timings.total_us);
         if (pass == 0) results[k] = r;
       } catch (const std::bad_alloc&) {
-        // validate() refuses sizes beyond this machine's memory; a tighter
-        // limit (ulimit -v, a container) can still fail an allocation. The
-        // problem is refused and a fresh solver (its workspace may be half
-        // sized) goes on with the others.
+        // HcodSolver refuses a workspace it cannot allocate by itself; the
+        // baselines allocate as they solve (the cascade's dense QPs). Under a
+        // tighter limit than the machine's memory (ulimit -v, a container) the
+        // problem is refused and a fresh solver goes on with the others.
         entries[k].error = hqp::ValidationError{
             -1, -1, "n", "field \"n\": out of memory while solving it (n = " + std::to_string(entries[k].problem.n) + ")"};
         solver = hqp::makeSolver(o.method, solver_options);
@@ -252,7 +253,10 @@ int main(int argc, char** argv) {
       any_invalid = true;
     } else {
       lines.push_back(solvedLine(entries[k], results[k], o.method, median(times[k])));
-      any_other = any_other || lines.back().status != "optimal";
+      // A solver may refuse what the reader passed (HcodSolver: a workspace it cannot allocate).
+      const std::string& st = lines.back().status;
+      any_invalid = any_invalid || st == hqp::toString(hqp::Status::InvalidInput);
+      any_other = any_other || (st != "optimal" && st != hqp::toString(hqp::Status::InvalidInput));
     }
   }
 

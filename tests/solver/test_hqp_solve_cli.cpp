@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "data_paths.hpp"
@@ -235,29 +236,38 @@ TEST(HqpSolveCli, SizesAndIdsItCannotServeAreRefusedWithTheirReason) {
 
 TEST(HqpSolveCli, AnAllocationThatFailsRefusesThatProblemOnly) {
   // Under a 1 GB address-space limit, n = 4000 passes the memory check (it is
-  // against the machine's memory) but its workspace cannot be allocated: that
-  // problem is refused, the next one is solved, the tool exits 2, no abort.
+  // against the machine's memory) but cannot be served: that problem is
+  // refused, the next one is solved, the tool exits 2, no abort. HcodSolver
+  // refuses it itself (its workspace), the cascade through hqp-solve's catch
+  // (its dense QPs allocate as it solves).
   const std::string file = tempPath(".jsonl");
   {
     std::ofstream f(file);
-    f << R"({"format":"hlsp/1","name":"big","n":4000,"levels":[{"name":"empty","A":[],"lb":[],"ub":[]}]})" << "\n"
+    f << R"({"format":"hlsp/1","name":"big","n":4000,"levels":[{"name":"row","A":[[)";
+    for (int j = 0; j < 4000; ++j) f << (j ? ",1" : "1");
+    f << R"(]],"lb":[1],"ub":[1]}]})" << "\n"
       << R"({"format":"hlsp/1","name":"small","n":2,"levels":[{"name":"l","A":[[1,0]],"lb":[0.5],"ub":[1]}]})" << "\n";
   }
-  const std::string out = tempPath(".out");
-  const std::string command =
-      "ulimit -v 1000000 && \"" + std::string(HQP_SOLVE_EXE) + "\" " + quoted(file) + " > " + quoted(out) + " 2>&1";
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
-  const std::vector<hqp::Solution> lines = parseLines(slurp(out));
+  for (const auto& [method, says] : {std::pair<std::string, std::string>{"hcod", "while sizing the solver's workspace"},
+                                     {"cascade", "out of memory while solving it"}}) {
+    SCOPED_TRACE(method);
+    const std::string out = tempPath(".out");
+    const std::string command = "ulimit -v 1000000 && \"" + std::string(HQP_SOLVE_EXE) + "\" --method " + method + " " +
+                                quoted(file) + " > " + quoted(out) + " 2>&1";
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2);
+    const std::vector<hqp::Solution> lines = parseLines(slurp(out));
+    std::remove(out.c_str());
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[0].status, "invalid_input");
+    EXPECT_NE(lines[0].message.find(says), std::string::npos) << lines[0].message;
+    EXPECT_EQ(lines[0].message.rfind("line 1: field \"n\": ", 0), 0u) << lines[0].message;
+    EXPECT_EQ(lines[1].status, "optimal");
+    ASSERT_EQ(lines[1].x.size(), 2);
+    EXPECT_NEAR(lines[1].x[0], 0.5, 1e-12);
+  }
   std::remove(file.c_str());
-  std::remove(out.c_str());
-  ASSERT_EQ(lines.size(), 2u);
-  EXPECT_EQ(lines[0].status, "invalid_input");
-  EXPECT_NE(lines[0].message.find("out of memory"), std::string::npos) << lines[0].message;
-  EXPECT_EQ(lines[1].status, "optimal");
-  ASSERT_EQ(lines[1].x.size(), 2);
-  EXPECT_NEAR(lines[1].x[0], 0.5, 1e-12);
 }
 
 // Violation of each row, v_i = max(lb_i - a_i x, 0, a_i x - ub_i), per level.
