@@ -177,10 +177,19 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
   if (!continue_replayed) prepareStage(k, pre, last);
 
   const double dir_eps = 1e-13;
+  // The own block's s = W_L^T (e - A u) of eq. 31 is carried from one
+  // iteration to the next while the search only steps and activates hard
+  // rows: the step moves u by Y_own L^{-1} s (plus a free part, which own's
+  // rows do not see), so the residual's coordinates become (1 - tau) s, and a
+  // hard row's activation rotates W's columns, which rotates s alike. This
+  // saves the residuals of own's m rows and the m x r product with W per
+  // such iteration (the dense last level of the scale cases: m = n). It is
+  // recomputed after a full step, a release, or any refactorisation.
+  bool own_t_ready = false;
   for (;;) {
     if (ws_.iterations >= max_iterations_) return Status::MaxIterations;
     ++ws_.iterations;
-    computeTarget(own >= 0 ? own : last + 1, last);
+    computeTarget(own >= 0 ? own : last + 1, last, own >= 0 ? &own_t_ready : nullptr);
     ws_.d = ws_.ustar - ws_.u;
     int blocking = -1;
     signed char side = 0;
@@ -194,9 +203,11 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
       } else {
         ws_.degenerate_steps = 0;
       }
-      activate(blocking, side, k, pre, own);
+      if (own_t_ready) ws_.own_t.head(ws_.blocks[own].r) *= 1.0 - tau;
+      own_t_ready = activate(blocking, side, k, pre, own, own_t_ready);
       continue;
     }
+    own_t_ready = false;
     ws_.u = ws_.ustar;
     bool flip = false;
     const int g = wrongSignMultiplier(own, last - (own >= 0 ? 1 : 0), flip);
@@ -212,7 +223,7 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
   }
 }
 
-void ActiveSearch::computeTarget(int from, int last) {
+void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
   // u* = u + sum_b Y_b L_b^{-1} W_b,L^T (e_b - A_b u)  for the blocks from..own
   // (eq. 31), then the free part of u is removed (minimum norm, Z^T u* = 0).
   ws_.ustar = ws_.u;
@@ -220,17 +231,25 @@ void ActiveSearch::computeTarget(int from, int last) {
     Block& B = ws_.blocks[b];
     if (B.r == 0) continue;
     if (B.identity) {
+      if (own_t_ready && b == from) *own_t_ready = false;
       identityTarget(b);
       continue;
     }
     const int m = B.m(), r = B.r;
-    for (int i = 0; i < m; ++i) {
-      const int g = B.rows[i];
-      ws_.res[i] = ws_.rows[g].target() - ws_.rowDot(g, ws_.ustar);
-    }
-    auto s = ws_.sres.head(r);
-    s.noalias() = B.W.topLeftCorner(m, r).transpose() * ws_.res.head(m);
     const bool soft = (b % 2 == 1) && b < 2 * ws_.levels;
+    auto s = ws_.sres.head(r);
+    const bool carried = own_t_ready && b == from && !(soft && opt_.damping > 0);
+    if (carried && *own_t_ready) {
+      s = ws_.own_t.head(r);
+    } else {
+      for (int i = 0; i < m; ++i) {
+        const int g = B.rows[i];
+        ws_.res[i] = ws_.rows[g].target() - ws_.rowDot(g, ws_.ustar);
+      }
+      s.noalias() = B.W.topLeftCorner(m, r).transpose() * ws_.res.head(m);
+      if (carried) ws_.own_t.head(r) = s;
+      if (own_t_ready && b == from) *own_t_ready = carried;
+    }
     if (soft && opt_.damping > 0) {
       // min ||L dy - s||^2 + mu^2 ||dy||^2  ->  (L^T L + mu^2 I) dy = L^T s
       // L with its (unmaintained) upper part zeroed, in a preallocated buffer:
@@ -411,10 +430,11 @@ bool ActiveSearch::levelNeedsRow(int lv, int g, double share) const {
   return std::abs(ws_.level_lambda[lv][g]) > share * opt_.multiplier_tolerance * std::max(1.0, ws_.rows[g].norm);
 }
 
-void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {
+bool ActiveSearch::activate(int g, signed char side, int k, int pre, int own, bool own_t_ready) {
   RowInfo& r = ws_.rows[g];
   r.side = side;
   const auto t0 = Clock::now();
+  OwnTarget own_t{ws_.own_t.data(), false};
   if (own >= 0 && r.level == k) {
     r.block = own;
     appendRow(ws_, own, g, opt_.rank_threshold);
@@ -422,14 +442,19 @@ void ActiveSearch::activate(int g, signed char side, int k, int pre, int own) {
     Block& P = ws_.blocks[pre];
     r.block = pre;
     if (P.m() < static_cast<int>(P.rows.capacity())) {
-      if (own >= 0) appendHardRow(ws_, pre, own, g, opt_.rank_threshold);
-      else appendRow(ws_, pre, g, opt_.rank_threshold);
+      if (own >= 0) {
+        own_t.valid = own_t_ready;
+        appendHardRow(ws_, pre, own, g, opt_.rank_threshold, false, own_t_ready ? &own_t : nullptr);
+      } else {
+        appendRow(ws_, pre, g, opt_.rank_threshold);
+      }
     } else {
       P.rows.push_back(g);  // beyond the preallocated size: correct, may allocate
       rebuildBlocks(ws_, pre, own >= 0 ? own : pre, opt_.rank_threshold);
     }
   }
   ws_.t_decomposition += usSince(t0);
+  return own_t.valid;
 }
 
 void ActiveSearch::deactivate(int g, int own) {

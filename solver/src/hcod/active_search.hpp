@@ -87,7 +87,10 @@ class ActiveSearch {
   bool tryHardGuess(int k, int pre, int own);
   /// ustar = LSE optimum of blocks from..last with the current point fixed
   /// before them and no component after them (eq. 31).
-  void computeTarget(int from, int last);
+  /// own_t_ready (the search's loop): block `from`'s s = W_L^T (e - A u) is
+  /// taken from ws.own_t when *own_t_ready, else computed, stored there and
+  /// *own_t_ready set (cleared where it cannot be kept: identity, damping).
+  void computeTarget(int from, int last, bool* own_t_ready = nullptr);
   void identityTarget(int b);  ///< computeTarget for a scaled-identity own block
   /// Largest step in [0, 1] along d keeping inactive rows of levels <= kmax feasible.
   double ratioTest(int kmax, int& blocking, signed char& side);
@@ -112,7 +115,9 @@ class ActiveSearch {
   /// (9 iterations; 18 % of the cycles of a 30 s run).
   bool levelNeedsRow(int lv, int g, double share) const;
   static constexpr double kCertifyNeedShare = 1e-4;
-  void activate(int g, signed char side, int k, int pre, int own);
+  /// Returns whether ws.own_t is still own's W_L^T (e - A u) (own_t_ready on
+  /// entry and own's W only rotated, along with it).
+  bool activate(int g, signed char side, int k, int pre, int own, bool own_t_ready = false);
   void deactivate(int g, int own);
   /// Back-substitution of the multipliers of blocks last..0 for the gradient in ws.g.
   /// Calls visit(global_row, lambda) for every row of those blocks.

@@ -28,8 +28,9 @@ bool addsRank(double rho, double row_norm, double threshold) {
 
 /// Folds a dependent row x (entries 0..r-1 in the block's columns) into the
 /// lower-triangular L by Givens rotations from the last column to the first;
-/// x ends at zero (an N row) and W's columns are rotated alike (A = W H).
-void foldDependentRow(Block& B, RowRef x, int wcol, int m) {
+/// x ends at zero (an N row) and W's columns are rotated alike (A = W H), and
+/// so are the entries of t = W^T r when given.
+void foldDependentRow(Block& B, RowRef x, int wcol, int m, double* t = nullptr) {
   for (int p = B.r - 1; p >= 0; --p) {
     const double b = x[p];
     if (b == 0.0) continue;
@@ -38,6 +39,11 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m) {
     const double c = a / rho, s = b / rho;
     rotate(B.L.row(p).head(p + 1), x.head(p + 1), c, s);
     rotate(B.W.col(p).head(m), B.W.col(wcol).head(m), c, s);
+    if (t) {
+      const double tp = t[p], tw = t[wcol];
+      t[p] = c * tp + s * tw;
+      t[wcol] = -s * tp + c * tw;
+    }
   }
 }
 
@@ -273,7 +279,7 @@ bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank)
   return true;
 }
 
-bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, bool require_rank) {
+bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, bool require_rank, OwnTarget* own_t) {
   Block& P = ws.blocks[pre];
   Block& O = ws.blocks[own];
   const int n = ws.n;
@@ -345,7 +351,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     O.r = ro - 1;
     auto xr = ws.D.row(1).head(ro - 1);
     xr = O.L.row(ro - 1).head(ro - 1);
-    foldDependentRow(O, xr, ro - 1, O.m());
+    foldDependentRow(O, xr, ro - 1, O.m(), own_t ? own_t->t : nullptr);
   }
   // ||L row p|| <= ||A_own||_F (W and Y orthogonal): a pivot above the threshold
   // for that bound needs no row norm (a strided row of the column-major L).
@@ -356,6 +362,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     if (std::abs(O.L(p, p)) > sure) continue;
     if (!addsRank(std::abs(O.L(p, p)), O.L.row(p).head(p + 1).norm(), threshold)) {
       buildBlock(ws, own, O.c0, threshold);  // own lost rank elsewhere: refactorise it
+      if (own_t) own_t->valid = false;
       return true;
     }
   }
