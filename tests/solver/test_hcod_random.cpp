@@ -235,6 +235,61 @@ TEST(HcodRandom, LargeBlocksMatchCascade) {
   EXPECT_GT(active_inequalities, 40);
 }
 
+/// A last level of as many dense rows as variables (the scale cases of
+/// hqp-bench) takes every free column: from 64 of them on, its block is
+/// decomposed by a QR from the left (decomposition.cpp, factorizeByLeftQr)
+/// when its pivots are clear of the rank threshold, and by the row-wise
+/// reduction otherwise (here a last level of rank n / 4, below the free
+/// columns). Cold and time-warm solves along a drifting trajectory, against
+/// the cascade.
+TEST(HcodRandom, DenseLastLevelTakingEveryFreeColumnMatchesCascade) {
+  FailureLog log("dense-last-level");
+  HcodSolver cold;
+  SolverOptions warm_options;
+  warm_options.time_warm_start = true;
+  HcodSolver warm(warm_options);
+  CascadeSolver cascade;
+  int active_inequalities = 0;
+  for (int c = 0; c < 4; ++c) {
+    const std::uint32_t seed = 28000 + c;
+    std::mt19937 rng(seed);
+    RandomHlspOptions o;
+    o.n = uniformInt(rng, 84, 90);
+    o.two_sided_fraction = 0.3;
+    o.activity = 0.3;
+    o.conflict_noise = 0.2;
+    o.bounds_level_vars = o.n / 4;
+    RandomLevelSpec ineq;
+    ineq.rows = o.n / 4;
+    ineq.inequality_fraction = 1.0;
+    RandomLevelSpec task;
+    task.rows = 6;
+    task.inequality_fraction = 0.0;
+    RandomLevelSpec posture;
+    posture.rows = o.n;
+    posture.rank_free = c % 2 == 0 ? o.n : o.n / 4;
+    posture.inequality_fraction = 0.0;
+    o.levels = {ineq, task, task, posture};
+    const RandomHlspModel model(o, rng, 0.05);
+    warm.reset();
+    for (int step = 0; step < 3; ++step) {
+      const Problem p = model.problem(0.1 * step);
+      ++log.cases;
+      compareWithCascade(p, seed, cold, cascade, log, active_inequalities);
+      const Result ref = cascade.solve(p);
+      const Result& r = warm.solve(p);
+      if (const std::string why = certify(p, r); !why.empty()) {
+        log.fail(seed, "time-warm step " + std::to_string(step) + ": " + why);
+        continue;
+      }
+      const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
+      if (!cmp.agree) log.fail(seed, "time-warm step " + std::to_string(step) + ": violations differ: " + cmp.message);
+    }
+  }
+  log.expectNone();
+  EXPECT_GT(active_inequalities, 50);
+}
+
 // ----------------------------------------------------------- SVD recursion
 
 TEST(HcodRandom, EqualityStacksMatchSvdRecursion) {

@@ -100,11 +100,99 @@ void applyPanelReflections(Workspace& ws, Eigen::Ref<Eigen::Matrix<double, Eigen
                                 ws.hX.block(0, k, m - first, k));
 }
 
+/// A block with at least as many rows as free columns (m >= nf, full rank)
+/// takes every free column, so its columns of Y need not be chosen: any
+/// orthonormal basis of them will do. From this many free columns on (and
+/// m <= n, the size of the reflection buffers), such a block is decomposed by
+/// a QR factorisation of its coordinates from the left, D = Q [R; 0], with Y's
+/// free columns only reversed: Y' = Y K (K the reversal), L = K R K (lower
+/// triangular), W = Q with its first nf columns reversed, so that
+/// A Y' = D K = W [L; 0]. The row-wise reduction instead applies nf
+/// reflections to Y's n rows and folds the m - nf dependent rows into L: for
+/// the 200-row level of hqp-bench's scale-200 case (nf = 173, 27 dependent
+/// rows) those two took 540 and 355 us of its 1460; forming W here costs one
+/// m x nf x m product. Whole solves, one core: scale-200 4.60 -> 4.21-4.33 ms,
+/// scale-100 647 -> 587 us, scale-50 (nf = 28) 114.6 -> 99.1 us; from 8 free
+/// columns on, the humanoid cold case was no faster (blocks of a few rows).
+constexpr int kLeftQrFrom = 16;
+constexpr int kLeftQrPanel = 32;
+/// The QR is kept only when every pivot is this many times above the rank
+/// threshold (times the largest row norm); otherwise the row-wise reduction
+/// decides the rank as everywhere else (the pivots of the two differ).
+constexpr double kLeftQrPivotMargin = 1e3;
+
+/// The left QR of the block's coordinates (ws.D, m x nf). Returns false, with
+/// the block, Y and ws.D untouched, when a pivot is not clearly above the rank
+/// threshold.
+bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold) {
+  double max_norm = 0.0;
+  for (int i = 0; i < m; ++i) max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
+  const double safe = kLeftQrPivotMargin * threshold * std::max(1.0, max_norm);
+  auto X = ws.hX.topLeftCorner(m, nf);  // column-major copy, reduced in place (R above the diagonal)
+  X = ws.D.topLeftCorner(m, nf);
+  auto V = ws.hV.topLeftCorner(m, nf);  // the reflections' vectors, unit lower trapezoidal
+  double* tau = ws.htau.data();
+  for (int j0 = 0; j0 < nf; j0 += kLeftQrPanel) {
+    const int pe = std::min(nf, j0 + kLeftQrPanel);
+    for (int j = j0; j < pe; ++j) {
+      auto col = X.col(j).segment(j, m - j);
+      double t = 0, beta = 0;
+      col.makeHouseholderInPlace(t, beta);
+      if (!(std::abs(beta) > safe)) return false;
+      tau[j] = t;
+      auto v = V.col(j);
+      v.head(j).setZero();
+      v[j] = 1.0;
+      v.tail(m - j - 1) = col.tail(m - j - 1);
+      X(j, j) = beta;
+      if (j + 1 < pe) {  // the panel's later columns
+        auto Xp = X.block(j, j + 1, m - j, pe - j - 1);
+        auto w = ws.scratch_n.head(pe - j - 1);
+        w.noalias() = Xp.transpose() * v.tail(m - j);
+        Xp.noalias() -= (t * v.tail(m - j)) * w.transpose();
+      }
+    }
+    if (pe < nf) {  // the columns after the panel: X <- (I - Vp Tp Vp^T)^T X
+      const int k = pe - j0;
+      auto Vp = V.block(j0, j0, m - j0, k);
+      auto Tp = ws.hT.topLeftCorner(k, k);
+      blockReflectorFactor(Vp, tau + j0, k, Tp);
+      auto Xt = X.block(j0, pe, m - j0, nf - pe);
+      auto Z = ws.hXV.topLeftCorner(k, nf - pe);
+      auto TZ = ws.hXVT.topLeftCorner(k, nf - pe);
+      Z.noalias() = Vp.transpose() * Xt;
+      TZ.noalias() = Tp.triangularView<Eigen::Upper>().transpose() * Z;
+      Xt.noalias() -= Vp * TZ;
+    }
+  }
+  // W = Q = H_0 ... H_{nf-1} = I - V T V^T, its first nf columns reversed.
+  auto T = ws.hT.topLeftCorner(nf, nf);
+  blockReflectorFactor(V, tau, nf, T);
+  auto VT = ws.hXV.topLeftCorner(m, nf);
+  VT.noalias() = V * T.triangularView<Eigen::Upper>();
+  auto W = B.W.topLeftCorner(m, m);
+  W.setIdentity();
+  W.noalias() -= VT * V.transpose();
+  for (int i = 0; i < nf / 2; ++i) W.col(i).swap(W.col(nf - 1 - i));
+  for (int i = 0; i < nf; ++i)
+    for (int j = 0; j <= i; ++j) B.L(i, j) = X(nf - 1 - i, nf - 1 - j);
+  for (int i = 0; i < nf / 2; ++i) {
+    const int a = B.c0 + i, b = B.c0 + nf - 1 - i;
+    if (ws.y_permutation) ws.swapBasisColumns(a, b);
+    else ws.Y.col(a).swap(ws.Y.col(b));
+  }
+  B.r = nf;
+  ws.nrows.clear();
+  return true;
+}
+
 /// Row-wise reduction of the block whose coordinates (m rows, nf columns
 /// relative to Y column B.c0) are in ws.D. The reflections are applied to the
 /// block's rows as they are found, and to Y's columns [c0, c0 + nf) at the end
 /// as one compact-WY block. Fills B.r, B.L, B.W.
 void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool drop_dependent = false) {
+  if (!drop_dependent && nf >= kLeftQrFrom && m >= nf && m <= ws.n && factorizeByLeftQr(ws, B, m, nf, threshold))
+    return;
   auto D = ws.D.topLeftCorner(m, nf);
   int r = 0;
   ws.nrows.clear();
