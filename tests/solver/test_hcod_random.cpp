@@ -193,6 +193,38 @@ TEST(HcodRandom, MediumProblemsMatchCascade) {
   EXPECT_GT(active_inequalities, 300);
 }
 
+/// An equality level of `rows` rows: rank_free independent of the levels
+/// above, rank_linked built from their rows.
+RandomLevelSpec equalityLevelSpec(int rows, int rank_free, int rank_linked) {
+  RandomLevelSpec spec;
+  spec.rows = rows;
+  spec.rank_free = rank_free;
+  spec.rank_linked = rank_linked;
+  spec.inequality_fraction = 0.0;
+  return spec;
+}
+
+/// The layout of hqp-bench's scale cases over n variables: bounds on n / 4 of
+/// them, a level of inequality rows, the given equality tasks, then a last
+/// level of n dense equality rows.
+RandomHlspOptions denseLastLevelStack(int n, int inequality_rows, const std::vector<RandomLevelSpec>& tasks,
+                                      const RandomLevelSpec& last) {
+  RandomHlspOptions o;
+  o.n = n;
+  o.inequality_fraction = 0.5;
+  o.two_sided_fraction = 0.3;
+  o.activity = 0.3;
+  o.conflict_noise = 0.2;
+  o.bounds_level_vars = n / 4;
+  RandomLevelSpec ineq;
+  ineq.rows = inequality_rows;
+  ineq.inequality_fraction = 1.0;
+  o.levels = {ineq};
+  o.levels.insert(o.levels.end(), tasks.begin(), tasks.end());
+  o.levels.push_back(last);
+  return o;
+}
+
 /// Levels of 48 rows and more: their blocks are factorised with matrix
 /// products (V^T V and X V T of the compact-WY code, block_reflector.hpp)
 /// instead of one product per reflection, and from 64 rows and free columns
@@ -206,27 +238,10 @@ TEST(HcodRandom, LargeBlocksMatchCascade) {
   for (int c = 0; c < 8; ++c) {
     const std::uint32_t seed = 27000 + c;
     std::mt19937 rng(seed);
-    RandomHlspOptions o;
-    o.n = uniformInt(rng, 90, 110);
-    o.inequality_fraction = 0.5;
-    o.two_sided_fraction = 0.3;
-    o.activity = 0.3;
-    o.conflict_noise = 0.2;
-    o.bounds_level_vars = o.n / 4;
-    RandomLevelSpec ineq;
-    ineq.rows = o.n / 5;
-    ineq.inequality_fraction = 1.0;
-    RandomLevelSpec task;
-    task.rows = 6;
-    task.rank_free = 4;
-    task.rank_linked = 2;
-    task.inequality_fraction = 0.0;
-    RandomLevelSpec posture;  // more rows than free columns: N rows, and a 48+ row reduction
-    posture.rows = o.n;
-    posture.rank_free = o.n - 8;
-    posture.rank_linked = 8;
-    posture.inequality_fraction = 0.0;
-    o.levels = {ineq, task, posture};
+    const int n = uniformInt(rng, 90, 110);
+    // The last level has more rows than free columns: N rows, and a 48+ row reduction.
+    const RandomHlspOptions o =
+        denseLastLevelStack(n, n / 5, {equalityLevelSpec(6, 4, 2)}, equalityLevelSpec(n, n - 8, 8));
     const Problem p = randomHlsp(o, rng);
     ++log.cases;
     compareWithCascade(p, seed, hcod, cascade, log, active_inequalities);
@@ -253,23 +268,10 @@ TEST(HcodRandom, DenseLastLevelTakingEveryFreeColumnMatchesCascade) {
   for (int c = 0; c < 4; ++c) {
     const std::uint32_t seed = 28000 + c;
     std::mt19937 rng(seed);
-    RandomHlspOptions o;
-    o.n = uniformInt(rng, 84, 90);
-    o.two_sided_fraction = 0.3;
-    o.activity = 0.3;
-    o.conflict_noise = 0.2;
-    o.bounds_level_vars = o.n / 4;
-    RandomLevelSpec ineq;
-    ineq.rows = o.n / 4;
-    ineq.inequality_fraction = 1.0;
-    RandomLevelSpec task;
-    task.rows = 6;
-    task.inequality_fraction = 0.0;
-    RandomLevelSpec posture;
-    posture.rows = o.n;
-    posture.rank_free = c % 2 == 0 ? o.n : o.n / 4;
-    posture.inequality_fraction = 0.0;
-    o.levels = {ineq, task, task, posture};
+    const int n = uniformInt(rng, 84, 90);
+    const RandomLevelSpec task = equalityLevelSpec(6, 6, 0);
+    const RandomHlspOptions o =
+        denseLastLevelStack(n, n / 4, {task, task}, equalityLevelSpec(n, c % 2 == 0 ? n : n / 4, 0));
     const RandomHlspModel model(o, rng, 0.05);
     warm.reset();
     for (int step = 0; step < 3; ++step) {

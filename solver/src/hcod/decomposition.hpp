@@ -12,6 +12,9 @@ namespace hqp::detail {
 /// rotations on the left (W_b).
 /// With drop_dependent, rows that add no rank are taken out of the block
 /// (their RowInfo::block is reset) instead of becoming N rows.
+/// A block with at least as many rows as free columns and clear pivots is
+/// instead decomposed by a QR from the left, Y's free columns only reversed
+/// (decomposition.cpp, factorizeByLeftQr).
 void buildBlock(Workspace& ws, int b, int c0, double rank_threshold, bool drop_dependent = false);
 
 /// Appends global row g to block b (eq. 19 updated, not recomputed): one

@@ -108,8 +108,8 @@ class Workspace {
   /// the implicit replay's guesses look for the first row crossed.
   Eigen::VectorXd u_previous;
   Eigen::VectorXd res, sres, lam_rows;
-  /// W^T (e - A u) of the current stage's own block (all m entries: L part
-  /// first, then the N part), kept up to date across the steps and hard-row
+  /// W_L^T (e - A u) of the current stage's own block (its first r entries,
+  /// one per L row), kept up to date across the steps and hard-row
   /// activations of a search so that computeTarget skips the residuals and the
   /// product with W (ActiveSearch::solveLevel).
   Eigen::VectorXd own_t;
