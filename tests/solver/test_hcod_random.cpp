@@ -251,7 +251,7 @@ TEST(HcodRandom, LargeBlocksMatchCascade) {
 }
 
 /// A last level of as many dense rows as variables (the scale cases of
-/// hqp-bench) takes every free column: from 64 of them on, its block is
+/// hqp-bench) takes every free column: from 16 of them on, its block is
 /// decomposed by a QR from the left (decomposition.cpp, factorizeByLeftQr)
 /// when its pivots are clear of the rank threshold, and by the row-wise
 /// reduction otherwise (here a last level of rank n / 4, below the free
