@@ -151,21 +151,34 @@ RandomHlspOptions mediumLayout(std::mt19937& rng) {
   return o;
 }
 
-/// A cold HCOD solve of p against the cascade: certified, the same violations
-/// level by level, the same minimum-norm u. Counts the active inequality rows.
-void compareWithCascade(const Problem& p, std::uint32_t seed, HcodSolver& hcod, CascadeSolver& cascade, FailureLog& log,
+/// An HCOD result r of p against the cascade's ref: certified, the same
+/// violations level by level and, with compare_x, the same minimum-norm u.
+/// what prefixes the failure messages.
+void checkAgainstCascade(const Problem& p, const Result& r, const Result& ref, std::uint32_t seed, bool compare_x,
+                         const std::string& what, FailureLog& log) {
+  if (const std::string why = certify(p, r); !why.empty()) return log.fail(seed, what + why);
+  const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
+  if (!cmp.agree) return log.fail(seed, what + "violations differ from the cascade: " + cmp.message);
+  if (!compare_x) return;
+  const double dx = relativeDistance(r.u, ref.u);
+  if (dx > 1e-6) log.fail(seed, what + "x differs from the cascade's minimum-norm optimum by " + std::to_string(dx));
+}
+
+/// A cold HCOD solve of p against the cascade's solution ref (checkAgainstCascade).
+/// Counts the active inequality rows.
+void compareWithCascade(const Problem& p, const Result& ref, std::uint32_t seed, HcodSolver& hcod, FailureLog& log,
                         int& active_inequalities) {
-  const Result ref = cascade.solve(p);
   ASSERT_EQ(ref.status, Status::Optimal) << "cascade reference, seed " << seed << ": " << ref.message;
   hcod.reset();
   const Result& r = hcod.solve(p);
-  if (const std::string why = certify(p, r); !why.empty()) return log.fail(seed, why);
   for (const auto& level : r.active)
     for (const ActiveRow& a : level) active_inequalities += a.side != BoundSide::Equality;
-  const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
-  if (!cmp.agree) return log.fail(seed, "violations differ from the cascade: " + cmp.message);
-  const double dx = relativeDistance(r.u, ref.u);
-  if (dx > 1e-6) log.fail(seed, "x differs from the cascade's minimum-norm optimum by " + std::to_string(dx));
+  checkAgainstCascade(p, r, ref, seed, true, "", log);
+}
+
+void compareWithCascade(const Problem& p, std::uint32_t seed, HcodSolver& hcod, CascadeSolver& cascade, FailureLog& log,
+                        int& active_inequalities) {
+  compareWithCascade(p, cascade.solve(p), seed, hcod, log, active_inequalities);
 }
 
 TEST(HcodRandom, MediumProblemsMatchCascade) {
@@ -277,15 +290,10 @@ TEST(HcodRandom, DenseLastLevelTakingEveryFreeColumnMatchesCascade) {
     for (int step = 0; step < 3; ++step) {
       const Problem p = model.problem(0.1 * step);
       ++log.cases;
-      compareWithCascade(p, seed, cold, cascade, log, active_inequalities);
       const Result ref = cascade.solve(p);
-      const Result& r = warm.solve(p);
-      if (const std::string why = certify(p, r); !why.empty()) {
-        log.fail(seed, "time-warm step " + std::to_string(step) + ": " + why);
-        continue;
-      }
-      const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
-      if (!cmp.agree) log.fail(seed, "time-warm step " + std::to_string(step) + ": violations differ: " + cmp.message);
+      compareWithCascade(p, ref, seed, cold, log, active_inequalities);
+      // Time-warm: the same violations (among equal optima it may keep the previous u).
+      checkAgainstCascade(p, warm.solve(p), ref, seed, false, "time-warm step " + std::to_string(step) + ": ", log);
     }
   }
   log.expectNone();

@@ -434,7 +434,7 @@ bool ActiveSearch::activate(int g, signed char side, int k, int pre, int own, bo
   RowInfo& r = ws_.rows[g];
   r.side = side;
   const auto t0 = Clock::now();
-  OwnTarget own_t{ws_.own_t.data(), false};
+  bool own_t_kept = false;
   if (own >= 0 && r.level == k) {
     r.block = own;
     appendRow(ws_, own, g, opt_.rank_threshold);
@@ -443,8 +443,8 @@ bool ActiveSearch::activate(int g, signed char side, int k, int pre, int own, bo
     r.block = pre;
     if (P.m() < static_cast<int>(P.rows.capacity())) {
       if (own >= 0) {
-        own_t.valid = own_t_ready;
-        appendHardRow(ws_, pre, own, g, opt_.rank_threshold, false, own_t_ready ? &own_t : nullptr);
+        own_t_kept = own_t_ready;
+        appendHardRow(ws_, pre, own, g, opt_.rank_threshold, false, own_t_kept ? &own_t_kept : nullptr);
       } else {
         appendRow(ws_, pre, g, opt_.rank_threshold);
       }
@@ -454,7 +454,7 @@ bool ActiveSearch::activate(int g, signed char side, int k, int pre, int own, bo
     }
   }
   ws_.t_decomposition += usSince(t0);
-  return own_t.valid;
+  return own_t_kept;
 }
 
 void ActiveSearch::deactivate(int g, int own) {

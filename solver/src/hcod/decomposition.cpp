@@ -110,7 +110,8 @@ void applyPanelReflections(Workspace& ws, Eigen::Ref<Eigen::Matrix<double, Eigen
 /// A Y' = D K = W [L; 0]. The row-wise reduction instead applies nf
 /// reflections to Y's n rows and folds the m - nf dependent rows into L: for
 /// the 200-row level of hqp-bench's scale-200 case (nf = 173, 27 dependent
-/// rows) those two took 540 and 355 us of its 1460; forming W here costs one
+/// rows) those two took 542 and 355 us of the 1717 that its factorisation took
+/// (timers in a copy of the solver); forming W here costs one
 /// m x nf x m product. Whole solves, one core: scale-200 4.60 -> 4.21-4.33 ms,
 /// scale-100 647 -> 587 us, scale-50 (nf = 28) 114.6 -> 99.1 us; from 8 free
 /// columns on, the humanoid cold case was no faster (blocks of a few rows).
@@ -152,17 +153,13 @@ bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold)
         Xp.noalias() -= (t * v.tail(m - j)) * w.transpose();
       }
     }
-    if (pe < nf) {  // the columns after the panel: X <- (I - Vp Tp Vp^T)^T X
+    if (pe < nf) {  // the columns after the panel: X <- H^T X, i.e. X^T <- X^T H (H = I - Vp Tp Vp^T)
       const int k = pe - j0;
       auto Vp = V.block(j0, j0, m - j0, k);
       auto Tp = ws.hT.topLeftCorner(k, k);
       blockReflectorFactor(Vp, tau + j0, k, Tp);
-      auto Xt = X.block(j0, pe, m - j0, nf - pe);
-      auto Z = ws.hXV.topLeftCorner(k, nf - pe);
-      auto TZ = ws.hXVT.topLeftCorner(k, nf - pe);
-      Z.noalias() = Vp.transpose() * Xt;
-      TZ.noalias() = Tp.triangularView<Eigen::Upper>().transpose() * Z;
-      Xt.noalias() -= Vp * TZ;
+      applyBlockReflectorByProducts(X.block(j0, pe, m - j0, nf - pe).transpose(), Vp, Tp,
+                                    ws.hXV.topLeftCorner(nf - pe, k), ws.hXVT.topLeftCorner(nf - pe, k));
     }
   }
   // W = Q = H_0 ... H_{nf-1} = I - V T V^T, its first nf columns reversed.
@@ -367,7 +364,7 @@ bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank)
   return true;
 }
 
-bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, bool require_rank, OwnTarget* own_t) {
+bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, bool require_rank, bool* own_t_kept) {
   Block& P = ws.blocks[pre];
   Block& O = ws.blocks[own];
   const int n = ws.n;
@@ -439,7 +436,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     O.r = ro - 1;
     auto xr = ws.D.row(1).head(ro - 1);
     xr = O.L.row(ro - 1).head(ro - 1);
-    foldDependentRow(O, xr, ro - 1, O.m(), own_t ? own_t->t : nullptr);
+    foldDependentRow(O, xr, ro - 1, O.m(), own_t_kept ? ws.own_t.data() : nullptr);
   }
   // ||L row p|| <= ||A_own||_F (W and Y orthogonal): a pivot above the threshold
   // for that bound needs no row norm (a strided row of the column-major L).
@@ -450,7 +447,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     if (std::abs(O.L(p, p)) > sure) continue;
     if (!addsRank(std::abs(O.L(p, p)), O.L.row(p).head(p + 1).norm(), threshold)) {
       buildBlock(ws, own, O.c0, threshold);  // own lost rank elsewhere: refactorise it
-      if (own_t) own_t->valid = false;
+      if (own_t_kept) *own_t_kept = false;
       return true;
     }
   }

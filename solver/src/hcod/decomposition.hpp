@@ -30,14 +30,11 @@ bool appendRow(Workspace& ws, int b, int g, double rank_threshold, bool require_
 /// triangular (its last row turns into an N row when own had no free column
 /// left). Falls back to rebuilding own when own loses rank elsewhere.
 /// With require_rank, a row that would not add rank is not appended (returns false).
-/// own_t (optional): own's t = W^T (e - A u) (ActiveSearch::solveLevel), rotated
-/// here along with W's columns; `valid` is cleared when own is refactorised.
-struct OwnTarget {
-  double* t = nullptr;
-  bool valid = false;
-};
+/// own_t_kept (optional, pointing to true): ws.own_t holds own's W_L^T (e - A u)
+/// (ActiveSearch::solveLevel); it is rotated here along with W's columns, and
+/// *own_t_kept is cleared when own is refactorised instead.
 bool appendHardRow(Workspace& ws, int pre, int own, int g, double rank_threshold, bool require_rank = false,
-                   OwnTarget* own_t = nullptr);
+                   bool* own_t_kept = nullptr);
 
 /// Removes the row at position pos (in block b's row order). The remaining rows
 /// live in the block's own r columns, so the block is refactorised inside them
