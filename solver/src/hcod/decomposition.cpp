@@ -111,8 +111,8 @@ void applyPanelReflections(Workspace& ws, Eigen::Ref<Eigen::Matrix<double, Eigen
 /// reflections to Y's n rows and folds the m - nf dependent rows into L: for
 /// the 200-row level of hqp-bench's scale-200 case (nf = 173, 27 dependent
 /// rows) those two took 542 and 355 us of the 1717 that its factorisation took
-/// (timers in a copy of the solver); forming W here costs one
-/// m x nf x m product. Whole solves, one core: scale-200 4.60 -> 4.21-4.33 ms,
+/// (timers in a copy of the solver); forming W here costs about 4 m^2 nf
+/// flops (products of panels of 32 reflections). Whole solves, one core: scale-200 4.60 -> 4.21-4.33 ms,
 /// scale-100 647 -> 587 us, scale-50 (nf = 28) 114.6 -> 99.1 us; from 8 free
 /// columns on, the humanoid cold case was no faster (blocks of a few rows).
 constexpr int kLeftQrFrom = 16;
@@ -153,23 +153,41 @@ bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold)
         Xp.noalias() -= (t * v.tail(m - j)) * w.transpose();
       }
     }
-    if (pe < nf) {  // the columns after the panel: X <- H^T X, i.e. X^T <- X^T H (H = I - Vp Tp Vp^T)
-      const int k = pe - j0;
-      auto Vp = V.block(j0, j0, m - j0, k);
-      auto Tp = ws.hT.topLeftCorner(k, k);
-      blockReflectorFactor(Vp, tau + j0, k, Tp);
+    // The panel's compact-WY factor, kept (diagonal block of hT) for forming W below.
+    const int k = pe - j0;
+    auto Vp = V.block(j0, j0, m - j0, k);
+    auto Tp = ws.hT.block(j0, j0, k, k);
+    blockReflectorFactor(Vp, tau + j0, k, Tp);
+    if (pe < nf)  // the columns after the panel: X <- H^T X, i.e. X^T <- X^T H (H = I - Vp Tp Vp^T)
       applyBlockReflectorByProducts(X.block(j0, pe, m - j0, nf - pe).transpose(), Vp, Tp,
                                     ws.hXV.topLeftCorner(nf - pe, k), ws.hXVT.topLeftCorner(nf - pe, k));
-    }
   }
-  // W = Q = H_0 ... H_{nf-1} = I - V T V^T, its first nf columns reversed.
-  auto T = ws.hT.topLeftCorner(nf, nf);
-  blockReflectorFactor(V, tau, nf, T);
-  auto VT = ws.hXV.topLeftCorner(m, nf);
-  VT.noalias() = V * T.triangularView<Eigen::Upper>();
+  // W = Q = H_0 ... H_{nf-1}, accumulated from the last panel to the first (as
+  // LAPACK's orgqr): once the panels from j0 on are applied, Q differs from I
+  // only in rows and columns [j0, m), so panel p costs 4 k (m - j0)^2 flops.
+  // Forming the whole T and then I - V T V^T instead took 207 + 284 us for
+  // scale-200's 200-row level (nf = 173; timers in a copy of the solver).
   auto W = B.W.topLeftCorner(m, m);
   W.setIdentity();
-  W.noalias() -= VT * V.transpose();
+  for (int j0 = ((nf - 1) / kLeftQrPanel) * kLeftQrPanel; j0 >= 0; j0 -= kLeftQrPanel) {
+    const int k = std::min(nf, j0 + kLeftQrPanel) - j0;
+    const int mm = m - j0;
+    auto Vp = V.block(j0, j0, mm, k);
+    auto Tp = ws.hT.block(j0, j0, k, k);
+    auto Q = W.bottomRightCorner(mm, mm);
+    // Q <- (I - Vp Tp Vp^T) Q, through S^T = Q^T Vp Tp^T (mm x k). Q's first k
+    // columns are still the identity's, and so is all of Q for the last panel.
+    auto QtV = ws.hXV.topLeftCorner(mm, k);
+    auto St = ws.hXVT.topLeftCorner(mm, k);
+    if (j0 + k == nf) {
+      QtV = Vp;
+    } else {
+      QtV.topRows(k) = Vp.topRows(k);
+      QtV.bottomRows(mm - k).noalias() = Q.bottomRightCorner(mm - k, mm - k).transpose() * Vp.bottomRows(mm - k);
+    }
+    St.noalias() = QtV * Tp.transpose().triangularView<Eigen::Lower>();
+    Q.noalias() -= Vp * St.transpose();
+  }
   for (int i = 0; i < nf / 2; ++i) W.col(i).swap(W.col(nf - 1 - i));
   for (int i = 0; i < nf; ++i)
     for (int j = 0; j <= i; ++j) B.L(i, j) = X(nf - 1 - i, nf - 1 - j);
