@@ -415,22 +415,36 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     x[cz - P.c0] = beta;
     x.segment(cz - P.c0 + 1, nz - 1).setZero();
   }
-  // (b) Givens from the last column down to own's first one; own's L gets one
-  // super-diagonal, which the removal of its first column turns back into a
-  // lower-triangular matrix.
+  // (b) Givens from the last column down to own's first one. Rotation j mixes
+  // L's columns j - 1 and j (rows from j - 1 on: below them both are zero, L
+  // gets one super-diagonal), and own then loses its first column: the
+  // rotated column j is final at once and is written to its place after that
+  // shift, j - 1, while the rotated column j - 1 travels to the next rotation
+  // in a buffer. One pass over L instead of the rotations, a shift of its
+  // columns and a clearing of its upper triangle (those two took 98 and 53 us
+  // of scale-200's solve; timers in a copy of the solver). Only L's lower
+  // triangle is maintained.
   const int last = nz > 0 ? ro : ro - 1;
-  // Only the lower triangle of L is maintained elsewhere: clear the rest, the
-  // rotations below fill one super-diagonal.
-  O.L.topLeftCorner(ro, ro + 1).triangularView<Eigen::StrictlyUpper>().setZero();
+  auto travel = ws.scratch_n.head(ro);  // the rotated column j, rows >= j
+  if (last < ro) travel[last] = O.L(last, last);  // nz == 0: L's last column; else the free column (zero)
   for (int j = last; j >= 1; --j) {
     const double a = x[off + j - 1], b = x[off + j];
-    if (b == 0.0) continue;
-    const double rho = planeNorm(a, b);
-    const double c = a / rho, s = b / rho;
-    x[off + j - 1] = rho;
-    x[off + j] = 0.0;
-    rotate(ws.Y.col(c_own + j - 1), ws.Y.col(c_own + j), c, s);
-    rotate(O.L.col(j - 1).head(ro), O.L.col(j).head(ro), c, s);
+    double c = 1.0, s = 0.0;
+    if (b != 0.0) {
+      const double rho = planeNorm(a, b);
+      c = a / rho;
+      s = b / rho;
+      x[off + j - 1] = rho;
+      x[off + j] = 0.0;
+      rotate(ws.Y.col(c_own + j - 1), ws.Y.col(c_own + j), c, s);
+    }
+    travel[j - 1] = 0.0;
+    double* lcol = O.L.col(j - 1).data();
+    for (int i = j - 1; i < ro; ++i) {
+      const double lj1 = lcol[i], lj = travel[i];
+      travel[i] = c * lj1 + s * lj;  // column j - 1, rotated
+      lcol[i] = -s * lj1 + c * lj;   // column j, rotated, in its shifted place
+    }
   }
   // The hard row takes column c_own in pre.
   {
@@ -445,9 +459,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     P.L.row(rp).head(rp + 1) = x.head(rp + 1);
     P.r = rp + 1;
   }
-  // Own loses its first column.
-  const int cols = nz > 0 ? ro : ro - 1;
-  for (int q = 0; q < cols; ++q) O.L.col(q).head(ro) = O.L.col(q + 1).head(ro);
+  // Own has lost its first column (its L columns are shifted above).
   O.c0 = c_own + 1;
   if (nz == 0) {
     // No free column was left: own's last L row has become dependent.
