@@ -242,9 +242,12 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
     if (carried && *own_t_ready) {
       s = ws_.own_t.head(r);
     } else {
+      auto res = ws_.res.head(m);
+      const int run = ws_.denseRun(B.rows, m);
+      if (run >= 0) res.noalias() = -(ws_.A.middleRows(run, m) * ws_.ustar);
       for (int i = 0; i < m; ++i) {
         const int g = B.rows[i];
-        ws_.res[i] = ws_.rows[g].target() - ws_.rowDot(g, ws_.ustar);
+        res[i] = run >= 0 ? res[i] + ws_.rows[g].target() : ws_.rows[g].target() - ws_.rowDot(g, ws_.ustar);
       }
       s.noalias() = B.W.topLeftCorner(m, r).transpose() * ws_.res.head(m);
       if (carried) ws_.own_t.head(r) = s;
@@ -350,7 +353,10 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
       mu.noalias() = ws_.Y.middleCols(B.c0, r).transpose() * ws_.g;
       B.L.topLeftCorner(r, r).transpose().triangularView<Eigen::Upper>().solveInPlace(mu);
       lam.noalias() = B.W.topLeftCorner(m, r) * mu;
-      for (int i = 0; i < m; ++i) ws_.addRowTo(B.rows[i], -lam[i], ws_.g);
+      const int run = ws_.denseRun(B.rows, m);
+      if (run >= 0) ws_.g.noalias() -= ws_.A.middleRows(run, m).transpose() * lam;
+      else
+        for (int i = 0; i < m; ++i) ws_.addRowTo(B.rows[i], -lam[i], ws_.g);
     } else {
       lam.setZero();
     }
@@ -376,12 +382,18 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
   if (own >= 0) {
     // Own rows: the multiplier is the slack itself (eq. 38), lambda = w.
     const Block& B = ws_.blocks[own];
-    for (int i = 0; i < B.m(); ++i) {
+    const int m = B.m();
+    const int run = ws_.denseRun(B.rows, m);
+    auto au_run = ws_.res.head(m);  // free here (computeTarget's scratch)
+    if (run >= 0) au_run.noalias() = ws_.A.middleRows(run, m) * ws_.u;
+    auto w_run = ws_.lam_rows.head(m);  // backSubstitute below starts at the block before own
+    for (int i = 0; i < m; ++i) {
       const int g = B.rows[i];
       const RowInfo& r = ws_.rows[g];
-      const double au = ws_.rowDot(g, ws_.u);
+      const double au = run >= 0 ? au_run[i] : ws_.rowDot(g, ws_.u);
       const double w = au - r.target();
-      ws_.addRowTo(g, -w, ws_.g);
+      if (run >= 0) w_run[i] = w;
+      else ws_.addRowTo(g, -w, ws_.g);
       if (r.equality) continue;
       const double scale = mtol * std::max(1.0, r.norm);
       if ((r.side > 0 && w < -scale) || (r.side < 0 && w > scale)) {
@@ -389,6 +401,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
         consider(g, std::abs(w) / std::max(r.norm, 1e-300), beyond_other);
       }
     }
+    if (run >= 0) ws_.g.noalias() -= ws_.A.middleRows(run, m).transpose() * w_run;
   } else {
     ws_.g = -ws_.u;  // minimum-norm stage: objective 1/2 ||u||^2
   }
@@ -484,11 +497,20 @@ void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {
   lambda.setZero();
   ws_.g.setZero();
   const Block& B = ws_.blocks[ownBlock(k)];
-  for (int i = 0; i < B.m(); ++i) {
-    const int g = B.rows[i];
-    const double w = ws_.rowDot(g, ws_.u) - ws_.rows[g].target();
-    lambda[g] = w;
-    ws_.addRowTo(g, -w, ws_.g);
+  const int m = B.m();
+  const int run = ws_.denseRun(B.rows, m);
+  if (run >= 0) {
+    auto w = lambda.segment(run, m);
+    w.noalias() = ws_.A.middleRows(run, m) * ws_.u;
+    for (int i = 0; i < m; ++i) w[i] -= ws_.rows[run + i].target();
+    ws_.g.noalias() -= ws_.A.middleRows(run, m).transpose() * w;
+  } else {
+    for (int i = 0; i < m; ++i) {
+      const int g = B.rows[i];
+      const double w = ws_.rowDot(g, ws_.u) - ws_.rows[g].target();
+      lambda[g] = w;
+      ws_.addRowTo(g, -w, ws_.g);
+    }
   }
   backSubstitute(preBlock(k), [&](int g, double lam) { lambda[g] = lam; });
 }

@@ -596,8 +596,10 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
     auto xw = ws.lam_rows.head(m);
     auto x = ws.res.head(m);
     double max_norm = 0.0;
+    const int run = ws.denseRun(B.rows, m);
+    if (run >= 0) x.noalias() = ws.A.middleRows(run, m) * yf;
     for (int i = 0; i < m; ++i) {
-      x[i] = ws.rowDot(B.rows[i], yf);
+      if (run < 0) x[i] = ws.rowDot(B.rows[i], yf);
       max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
     }
     xw.noalias() = B.W.topLeftCorner(m, m).transpose() * x;

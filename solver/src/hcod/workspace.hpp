@@ -213,6 +213,21 @@ class Workspace {
   }
   /// out = a_g^T Y[:, c0:]
   void rowCoordinates(int g, int c0, RowRef out) const;
+  /// The first of the m global rows `block_rows` when they are consecutive
+  /// rows of A, none of them a simple bound, and at least kDenseRunFrom of
+  /// them (a dense level's block, e.g. a posture level's 200 rows); else -1.
+  /// Their products with a vector are then one matrix-vector product on
+  /// A.middleRows(first, m) instead of m calls of rowDot or addRowTo: in
+  /// hqp-bench's scale cases (blocks of n rows) those per-row calls in the
+  /// multiplier test cost about as much as the products themselves.
+  int denseRun(const std::vector<int>& block_rows, int m) const {
+    if (m < kDenseRunFrom) return -1;
+    const int first = block_rows[0];
+    for (int i = 0; i < m; ++i)
+      if (block_rows[i] != first + i || rows[first + i].bound_var >= 0) return -1;
+    return first;
+  }
+  static constexpr int kDenseRunFrom = 16;
 };
 
 }  // namespace hqp::detail
