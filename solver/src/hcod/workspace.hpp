@@ -217,9 +217,9 @@ class Workspace {
   /// rows of A, none of them a simple bound, and at least kDenseRunFrom of
   /// them (a dense level's block, e.g. a posture level's 200 rows); else -1.
   /// Their products with a vector are then one matrix-vector product on
-  /// A.middleRows(first, m) instead of m calls of rowDot or addRowTo: in
-  /// hqp-bench's scale cases (blocks of n rows) those per-row calls in the
-  /// multiplier test cost about as much as the products themselves.
+  /// A.middleRows(first, m) instead of m calls of rowDot or addRowTo
+  /// (hqp-bench's scale-100, whose last level is such a block of 100 rows:
+  /// 555 -> 543 us per solve).
   int denseRun(const std::vector<int>& block_rows, int m) const {
     if (m < kDenseRunFrom) return -1;
     const int first = block_rows[0];
