@@ -249,7 +249,7 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
         const int g = B.rows[i];
         res[i] = run >= 0 ? res[i] + ws_.rows[g].target() : ws_.rows[g].target() - ws_.rowDot(g, ws_.ustar);
       }
-      s.noalias() = B.W.topLeftCorner(m, r).transpose() * ws_.res.head(m);
+      s.noalias() = B.W.topLeftCorner(m, r).transpose() * res;
       if (carried) ws_.own_t.head(r) = s;
       if (own_t_ready && b == from) *own_t_ready = carried;
     }

@@ -164,7 +164,8 @@ bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold)
   }
   // W = Q = H_0 ... H_{nf-1}, accumulated from the last panel to the first (as
   // LAPACK's orgqr): once the panels from j0 on are applied, Q differs from I
-  // only in rows and columns [j0, m), so panel p costs 4 k (m - j0)^2 flops.
+  // only in rows and columns [j0, m), so the panel at j0 (k reflections) costs
+  // about 4 k (m - j0)^2 flops.
   // Forming the whole T and then I - V T V^T instead took 207 + 284 us for
   // scale-200's 200-row level (nf = 173; timers in a copy of the solver).
   auto W = B.W.topLeftCorner(m, m);
