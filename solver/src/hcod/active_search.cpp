@@ -244,10 +244,10 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
     } else {
       auto res = ws_.res.head(m);
       const int run = ws_.denseRun(B.rows, m);
-      if (run >= 0) res.noalias() = -(ws_.A.middleRows(run, m) * ws_.ustar);
+      if (run >= 0) res.noalias() = ws_.A.middleRows(run, m) * ws_.ustar;  // (negated, it would allocate)
       for (int i = 0; i < m; ++i) {
         const int g = B.rows[i];
-        res[i] = run >= 0 ? res[i] + ws_.rows[g].target() : ws_.rows[g].target() - ws_.rowDot(g, ws_.ustar);
+        res[i] = ws_.rows[g].target() - (run >= 0 ? res[i] : ws_.rowDot(g, ws_.ustar));
       }
       s.noalias() = B.W.topLeftCorner(m, r).transpose() * res;
       if (carried) ws_.own_t.head(r) = s;
