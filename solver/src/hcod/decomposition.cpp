@@ -617,10 +617,10 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
       tmp = B.W.col(r).head(m);
       for (int j = r; j > 0; --j) B.W.col(j).head(m) = B.W.col(j - 1).head(m);
       B.W.col(0).head(m) = tmp;
-      for (int i = r; i >= 1; --i) {
-        for (int j = i; j >= 1; --j) B.L(i, j) = B.L(i - 1, j - 1);
-        B.L(i, 0) = xw[i - 1];
-      }
+      // L moves one row down and one column right (its lower triangle, column
+      // by column from the last: contiguous copies), x_L fills column 0.
+      for (int j = r; j >= 1; --j) B.L.col(j).segment(j, r - j + 1) = B.L.col(j - 1).segment(j - 1, r - j + 1);
+      B.L.col(0).segment(1, r) = xw.head(r);
       B.L(0, 0) = beta;
       B.r = r + 1;
       return;  // the later blocks keep their columns
