@@ -47,6 +47,7 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
   all_finite = true;
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
+    ws.level_inequalities[k] = 0;
     for (int i = 0; i < L.rows(); ++i) {
       detail::RowInfo& r = ws.rows[ws.level_offset[k] + i];
       r.level = k;
@@ -55,6 +56,7 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
       r.ub = L.ub[i];
       r.equality = (r.lb == r.ub);
       equality_only = equality_only && r.equality;
+      ws.level_inequalities[k] += !r.equality;
       r.block = -1;
       r.side = 0;
       r.bound_var = -1;

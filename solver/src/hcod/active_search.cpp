@@ -289,25 +289,28 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
   // copies of an active row) moves nothing: letting it block makes copies
   // enter and leave in turn forever.
   if (dn <= 1e-14 * (1.0 + ws_.u.norm())) return 1.0;
-  const int end = ws_.level_offset[kmax + 1];
-  for (int g = 0; g < end; ++g) {
-    const RowInfo& r = ws_.rows[g];
-    if (r.block >= 0 || r.equality) continue;
-    const double ad = ws_.rowDot(g, ws_.d);
-    if (std::abs(ad) <= 1e-12 * r.norm * dn) continue;
-    // Moving towards an infinite side (a one-sided row leaving its bound): no
-    // product with u needed.
-    const double bound = ad > 0 ? r.ub : r.lb;
-    if (std::abs(bound) == kInf) continue;
-    const double t = std::max((bound - ws_.rowDot(g, ws_.u)) / ad, 0.0);
-    if (t >= 1.0) continue;
-    const signed char s = ad > 0 ? 1 : -1;
-    constexpr double tie = 1e-14;
-    const bool better = blocking < 0 || t < best - tie || (bland_ ? (t <= best + tie && g < blocking) : t < best);
-    if (better) {
-      best = t;
-      blocking = g;
-      side = s;
+  for (int level = 0; level <= kmax; ++level) {
+    if (ws_.level_inequalities[level] == 0) continue;  // equality rows never block
+    const int end = ws_.level_offset[level + 1];
+    for (int g = ws_.level_offset[level]; g < end; ++g) {
+      const RowInfo& r = ws_.rows[g];
+      if (r.block >= 0 || r.equality) continue;
+      const double ad = ws_.rowDot(g, ws_.d);
+      if (std::abs(ad) <= 1e-12 * r.norm * dn) continue;
+      // Moving towards an infinite side (a one-sided row leaving its bound): no
+      // product with u needed.
+      const double bound = ad > 0 ? r.ub : r.lb;
+      if (std::abs(bound) == kInf) continue;
+      const double t = std::max((bound - ws_.rowDot(g, ws_.u)) / ad, 0.0);
+      if (t >= 1.0) continue;
+      const signed char s = ad > 0 ? 1 : -1;
+      constexpr double tie = 1e-14;
+      const bool better = blocking < 0 || t < best - tie || (bland_ ? (t <= best + tie && g < blocking) : t < best);
+      if (better) {
+        best = t;
+        blocking = g;
+        side = s;
+      }
     }
   }
   return blocking >= 0 ? best : 1.0;

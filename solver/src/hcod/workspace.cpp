@@ -46,6 +46,7 @@ bool Workspace::resize(const Problem& p) {
     cap_total = 0;
     cap_level.assign(L, 0);
     identity_coef.assign(L, 0.0);
+    level_inequalities.assign(L, 0);
     identity_target.resize(L);
     for (auto& t : identity_target) t.resize(n);
     seen.resize(n);

@@ -88,6 +88,8 @@ class Workspace {
   std::vector<double> identity_coef;
   std::vector<Eigen::VectorXd> identity_target;
   std::vector<char> seen;  ///< scratch for the detection
+  /// Per level: its number of inequality rows (the ratio test skips levels without any).
+  std::vector<int> level_inequalities;
 
   // --- decomposition ---
   Eigen::MatrixXd Y;
