@@ -112,11 +112,16 @@ void applyPanelReflections(Workspace& ws, Eigen::Ref<Eigen::Matrix<double, Eigen
 /// the 200-row level of hqp-bench's scale-200 case (nf = 173, 27 dependent
 /// rows) those two took 542 and 355 us of the 1717 that its factorisation took
 /// (timers in a copy of the solver); forming W here costs about 4 m^2 nf
-/// flops (products of panels of 32 reflections). Whole solves, one core: scale-200 4.60 -> 4.21-4.33 ms,
+/// flops (products of panels of kLeftQrPanel reflections). Whole solves, one core: scale-200 4.60 -> 4.21-4.33 ms,
 /// scale-100 647 -> 587 us, scale-50 (nf = 28) 114.6 -> 99.1 us; from 8 free
 /// columns on, the humanoid cold case was no faster (blocks of a few rows).
 constexpr int kLeftQrFrom = 16;
-constexpr int kLeftQrPanel = 32;
+/// Panel width of the left QR (reflections found column by column, then
+/// applied to the rest by products). Measured 2026-12-22 (alternated, one
+/// core): 24 against 32: scale-200 3.80-3.81 -> 3.68-3.75 ms, scale-100
+/// 533-546 -> 528-533 us, scale-50 unchanged; 16, 20 and 48 were slower on
+/// scale-200 (48 on scale-100 too).
+constexpr int kLeftQrPanel = 24;
 /// The QR is kept only when every pivot is this many times above the rank
 /// threshold (times the largest row norm); otherwise the row-wise reduction
 /// decides the rank as everywhere else (the pivots of the two differ).
