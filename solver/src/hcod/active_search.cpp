@@ -243,12 +243,8 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
       s = ws_.own_t.head(r);
     } else {
       auto res = ws_.res.head(m);
-      const int run = ws_.denseRun(B.rows, m);
-      if (run >= 0) res.noalias() = ws_.A.middleRows(run, m) * ws_.ustar;  // (negated, it would allocate)
-      for (int i = 0; i < m; ++i) {
-        const int g = B.rows[i];
-        res[i] = ws_.rows[g].target() - (run >= 0 ? res[i] : ws_.rowDot(g, ws_.ustar));
-      }
+      ws_.rowProducts(B.rows, m, ws_.ustar, res);
+      for (int i = 0; i < m; ++i) res[i] = ws_.rows[B.rows[i]].target() - res[i];
       s.noalias() = B.W.topLeftCorner(m, r).transpose() * res;
       if (carried) ws_.own_t.head(r) = s;
       if (own_t_ready && b == from) *own_t_ready = carried;
@@ -356,10 +352,7 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
       mu.noalias() = ws_.Y.middleCols(B.c0, r).transpose() * ws_.g;
       B.L.topLeftCorner(r, r).transpose().triangularView<Eigen::Upper>().solveInPlace(mu);
       lam.noalias() = B.W.topLeftCorner(m, r) * mu;
-      const int run = ws_.denseRun(B.rows, m);
-      if (run >= 0) ws_.g.noalias() -= ws_.A.middleRows(run, m).transpose() * lam;
-      else
-        for (int i = 0; i < m; ++i) ws_.addRowTo(B.rows[i], -lam[i], ws_.g);
+      ws_.subtractRows(B.rows, m, lam, ws_.g);
     } else {
       lam.setZero();
     }
@@ -386,17 +379,15 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
     // Own rows: the multiplier is the slack itself (eq. 38), lambda = w.
     const Block& B = ws_.blocks[own];
     const int m = B.m();
-    const int run = ws_.denseRun(B.rows, m);
-    auto au_run = ws_.res.head(m);  // free here (computeTarget's scratch)
-    if (run >= 0) au_run.noalias() = ws_.A.middleRows(run, m) * ws_.u;
-    auto w_run = ws_.lam_rows.head(m);  // backSubstitute below starts at the block before own
+    auto au_rows = ws_.res.head(m);  // free here (computeTarget's scratch)
+    ws_.rowProducts(B.rows, m, ws_.u, au_rows);
+    auto w_rows = ws_.lam_rows.head(m);  // backSubstitute below starts at the block before own
     for (int i = 0; i < m; ++i) {
       const int g = B.rows[i];
       const RowInfo& r = ws_.rows[g];
-      const double au = run >= 0 ? au_run[i] : ws_.rowDot(g, ws_.u);
+      const double au = au_rows[i];
       const double w = au - r.target();
-      if (run >= 0) w_run[i] = w;
-      else ws_.addRowTo(g, -w, ws_.g);
+      w_rows[i] = w;
       if (r.equality) continue;
       const double scale = mtol * std::max(1.0, r.norm);
       if ((r.side > 0 && w < -scale) || (r.side < 0 && w > scale)) {
@@ -404,7 +395,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
         consider(g, std::abs(w) / std::max(r.norm, 1e-300), beyond_other);
       }
     }
-    if (run >= 0) ws_.g.noalias() -= ws_.A.middleRows(run, m).transpose() * w_run;
+    ws_.subtractRows(B.rows, m, w_rows, ws_.g);
   } else {
     ws_.g = -ws_.u;  // minimum-norm stage: objective 1/2 ||u||^2
   }
@@ -501,20 +492,13 @@ void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {
   ws_.g.setZero();
   const Block& B = ws_.blocks[ownBlock(k)];
   const int m = B.m();
-  const int run = ws_.denseRun(B.rows, m);
-  if (run >= 0) {
-    auto w = lambda.segment(run, m);
-    w.noalias() = ws_.A.middleRows(run, m) * ws_.u;
-    for (int i = 0; i < m; ++i) w[i] -= ws_.rows[run + i].target();
-    ws_.g.noalias() -= ws_.A.middleRows(run, m).transpose() * w;
-  } else {
-    for (int i = 0; i < m; ++i) {
-      const int g = B.rows[i];
-      const double w = ws_.rowDot(g, ws_.u) - ws_.rows[g].target();
-      lambda[g] = w;
-      ws_.addRowTo(g, -w, ws_.g);
-    }
+  auto w = ws_.res.head(m);  // scratch: the callers are done with computeTarget's residuals
+  ws_.rowProducts(B.rows, m, ws_.u, w);
+  for (int i = 0; i < m; ++i) {
+    w[i] -= ws_.rows[B.rows[i]].target();
+    lambda[B.rows[i]] = w[i];
   }
+  ws_.subtractRows(B.rows, m, w, ws_.g);
   backSubstitute(preBlock(k), [&](int g, double lam) { lambda[g] = lam; });
 }
 

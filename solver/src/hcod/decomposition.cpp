@@ -601,13 +601,9 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
     yf = ws.Y.col(f);
     auto xw = ws.lam_rows.head(m);
     auto x = ws.res.head(m);
+    ws.rowProducts(B.rows, m, yf, x);
     double max_norm = 0.0;
-    const int run = ws.denseRun(B.rows, m);
-    if (run >= 0) x.noalias() = ws.A.middleRows(run, m) * yf;
-    for (int i = 0; i < m; ++i) {
-      if (run < 0) x[i] = ws.rowDot(B.rows[i], yf);
-      max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
-    }
+    for (int i = 0; i < m; ++i) max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
     xw.noalias() = B.W.topLeftCorner(m, m).transpose() * x;
     const int mn = m - r;
     if (mn > 0 && addsRank(xw.tail(mn).norm(), max_norm, threshold)) {

@@ -215,13 +215,31 @@ class Workspace {
   }
   /// out = a_g^T Y[:, c0:]
   void rowCoordinates(int g, int c0, RowRef out) const;
-  /// The first of the m global rows `block_rows` when they are consecutive
-  /// rows of A, none of them a simple bound, and at least kDenseRunFrom of
-  /// them (a dense level's block, e.g. a posture level's 200 rows); else -1.
-  /// Their products with a vector are then one matrix-vector product on
-  /// A.middleRows(first, m) instead of m calls of rowDot or addRowTo
-  /// (hqp-bench's scale-100, whose last level is such a block of 100 rows:
-  /// 555 -> 543 us per solve).
+  /// out[i] = a_g^T x for the first m rows g of block_rows; out -= sum_i
+  /// coef[i] a_g. When those rows are kDenseRunFrom or more consecutive rows
+  /// of A, none of them a simple bound (a dense level's block, e.g. a posture
+  /// level's 200 rows), each is one matrix-vector product on A's slice
+  /// instead of m calls of rowDot or addRowTo (hqp-bench's scale-100, whose
+  /// last level is such a block of 100 rows: 555 -> 543 us per solve).
+  void rowProducts(const std::vector<int>& block_rows, int m, const Eigen::VectorXd& x,
+                   Eigen::Ref<Eigen::VectorXd> out) const {
+    const int first = denseRun(block_rows, m);
+    if (first >= 0) {
+      out.noalias() = A.middleRows(first, m) * x;
+      return;
+    }
+    for (int i = 0; i < m; ++i) out[i] = rowDot(block_rows[i], x);
+  }
+  void subtractRows(const std::vector<int>& block_rows, int m, const Eigen::Ref<const Eigen::VectorXd>& coef,
+                    Eigen::VectorXd& out) const {
+    const int first = denseRun(block_rows, m);
+    if (first >= 0) {
+      out.noalias() -= A.middleRows(first, m).transpose() * coef;
+      return;
+    }
+    for (int i = 0; i < m; ++i) addRowTo(block_rows[i], -coef[i], out);
+  }
+  /// The first of block_rows' m rows when they form such a dense run, else -1.
   int denseRun(const std::vector<int>& block_rows, int m) const {
     if (m < kDenseRunFrom) return -1;
     const int first = block_rows[0];
