@@ -430,13 +430,13 @@ Problem postureBeyondLimits(int n, int beyond) {
 TEST(HcodWarmStart, ImplicitReplayGivesUpWhenViolatedRowsOutnumberItsGuesses) {
   // The previous step held no bound; at this step `beyond` bounds are
   // violated at the replayed point. The implicit replay adds one violated row
-  // per guess (4 guesses: ActiveSearch::kImplicitGuesses), each certified
+  // per guess (6 guesses: ActiveSearch::kImplicitGuesses), each certified
   // again (one iteration each). When more rows are violated than it has
   // guesses left it gives up at once (d4afd08) and the search takes over,
   // instead of spending its guesses for nothing: measured without that rule,
   // beyond + 8 iterations where it now takes beyond + 4 (the cold solve:
   // beyond + 3).
-  constexpr int kGuesses = 4;
+  constexpr int kGuesses = 6;
   const int n = 10;
   for (int beyond = 0; beyond <= 8; ++beyond) {
     HcodSolver warm;
@@ -500,6 +500,152 @@ TEST(HcodWarmStart, ImplicitReplayGuessesTheRowCrossedFirstFromThePreviousOptimu
   EXPECT_EQ(rw.active[0][0].row, 0);
   EXPECT_EQ(rw.warm_start, WarmStart::CertifiedImplicit);
   EXPECT_EQ(rw.iterations, 2) << "one factorisation for the remembered set, one for the guess";
+}
+
+/// Six variables with joint limits |u_i| <= b_i, a 4-row task over them
+/// (unreachable once limits hold: a conflict) and a posture level u = t: two
+/// consecutive steps of a drifting trajectory, found by a random search of
+/// such trajectories (values as printed).
+struct TwoSteps {
+  double b[6];
+  double A[2][24];  // row-major 4 x 6, per step
+  double e[2][4];
+  double t[2][6];
+};
+
+Problem taskBetweenLimitsAndPosture(const TwoSteps& d, int step) {
+  Problem p;
+  p.n = 6;
+  Level limits("limits", 6);
+  limits.A = Eigen::MatrixXd::Identity(6, 6);
+  limits.ub = Eigen::Map<const Eigen::VectorXd>(d.b, 6);
+  limits.lb = -limits.ub;
+  p.levels.push_back(limits);
+  Level task("task", 6);
+  task.A = Eigen::Map<const Eigen::Matrix<double, 4, 6, Eigen::RowMajor>>(d.A[step]);
+  task.lb = task.ub = Eigen::Map<const Eigen::VectorXd>(d.e[step], 4);
+  p.levels.push_back(task);
+  Level posture("posture", 6);
+  posture.A = Eigen::MatrixXd::Identity(6, 6);
+  posture.lb = posture.ub = Eigen::Map<const Eigen::VectorXd>(d.t[step], 6);
+  p.levels.push_back(posture);
+  return p;
+}
+
+/// Solves step 0 and then step 1 with one solver, step 1 cold as well;
+/// checks that both agree (and with the cascade), returns step 1's warm result.
+Result warmSecondStep(const TwoSteps& d) {
+  HcodSolver warm;
+  HcodSolver cold(coldOptions());
+  const Result& r0 = warm.solve(taskBetweenLimitsAndPosture(d, 0));
+  EXPECT_EQ(r0.status, Status::Optimal) << r0.message;
+  const Problem p = taskBetweenLimitsAndPosture(d, 1);
+  const Result rw = warm.solve(p);
+  const Result& rc = cold.solve(p);
+  EXPECT_EQ(rc.status, Status::Optimal) << rc.message;
+  EXPECT_EQ(sameResult(p, rw, rc), "");
+  const ViolationComparison vs_cascade = compareViolations(p, CascadeSolver().solve(p).w, rw.w);
+  EXPECT_TRUE(vs_cascade.agree) << vs_cascade.message;
+  return rw;
+}
+
+constexpr TwoSteps kReleasedLimitCrossedAgain = {
+    {1.1495710514477879, 1.1719449989721409, 0.25571469314786632, 0.64171092147920006, 0.68089353630695038,
+     1.118235472965581},
+    {{0.089836119780636353, -1.027396680369282, -0.3259721316217602, -0.63076424708193679, 0.26745577308908602,
+      1.0320434645549823, 0.39629644483815091, 1.3821475791803755, 2.0678838750131905, 1.0276460388219522,
+      1.6544296403703369, -0.31666103204713358, -0.53391563276512477, -0.99680623578061955, -0.88470391494999601,
+      0.1229385729943698, 0.87479185248141822, -0.90211293065594533, -1.3483265274571754, 0.011844840097896436,
+      0.2046748201030559, -1.3041026233743886, 2.1773659072454001, 0.95860395567621415},
+     {0.088586997017413127, -1.0533922576669319, -0.3236960787517863, -0.60063723514545564, 0.24407998763745675,
+      1.0381828525680854, 0.39840785893178604, 1.3842690408812672, 2.0639524538763956, 0.99981904842956815,
+      1.6504888539479574, -0.30008994697780655, -0.52801240689397988, -0.98923616979533369, -0.86207464774365861,
+      0.10742153108393601, 0.87087391725870322, -0.91027936659424213, -1.3652481247430797, 0.018359365998154686,
+      0.19876943151895687, -1.3324630337906169, 2.1854230593113217, 0.97862160930216613}},
+    {{2.2475523467971366, 0.77471442915538624, 0.24131715086939165, 1.507600334495534},
+     {2.1727046458859096, 0.40038074707329385, 0.036479519386980686, 1.2317990664518499}},
+    {{-0.14657721333082763, 3.3588619670364932, 1.8556484034750713, -0.44186181222183152, 0.060612698563388759,
+      1.3458035192838951},
+     {0.12034068139886389, 3.5021335683404589, 1.7399892650205782, -0.50345856457500526, 0.053643065804050261,
+      1.4319852576716401}}};
+
+constexpr TwoSteps kReleasedLimitCrossedBeforeAnotherSign = {
+    {1.0140314060345517, 0.66992206175353219, 1.1302207014155392, 0.40021961037751375, 0.60179841380034726,
+     1.1714013951972393},
+    {{-1.8478437840664497, 0.26188787500689475, -2.3997792807981457, 1.0460139256874597, -0.47473290507295857,
+      0.65758814984879432, -0.4108334656001475, 1.0729273092753433, 0.8778881945405399, -2.2224133061482427,
+      0.43340020664962353, 0.53243303517243912, -1.0645345103571233, -0.57470636605756376, -0.35544145726098564,
+      -1.6667143756084679, 1.1160838738615224, -0.83746682521845706, 0.12184596314696211, 0.20028990634145749,
+      -0.93471823990417757, 0.41329632035842651, -0.61498705611030391, 0.82177951671679517},
+     {-1.8520773824813108, 0.2556192924911766, -2.3980624570063473, 1.042608824397701, -0.46998660007472048,
+      0.66706639195833706, -0.40905766498193058, 1.0735728038011516, 0.87769081905502777, -2.2255224439930221,
+      0.43498414819210046, 0.53141712099537586, -1.0674247664527061, -0.57105797405833747, -0.35931704981153079,
+      -1.6738247554572636, 1.1202179032864972, -0.83281787177938382, 0.11668936094421362, 0.20236099883104433,
+      -0.93235935023342853, 0.41266798961674489, -0.6130415172418533, 0.81652515831048234}},
+    {{-1.3332671510458769, 1.3837930675671721, 1.4333974339849753, -0.63654734459988516},
+     {-1.1161466399585616, 0.92100806289908621, 1.0460479457540348, -0.478383107920134}},
+    {{3.0442803700284067, -1.1167160912728087, -1.4313693148212239, 0.077124893853285137, -4.1330355056582793,
+      0.063571267881859628},
+     {2.7465575890533716, -1.0909936304835923, -1.6194570338048242, 0.49424314658285146, -4.0675229297147792,
+      0.21335617388037575}}};
+
+constexpr TwoSteps kReleasedLimitsAndAnotherCrossed = {
+    {0.47693080121177367, 0.41426669868187349, 0.24322036729087521, 0.90868437997605467, 0.92732116019112265,
+     0.96065136408243967},
+    {{-2.1128375857330468, 0.96260547093946169, -0.0033899070279841403, 2.0780707021345117, 1.22078852686374,
+      1.6748390370584931, -2.9352688602108445, 0.76992407508963545, 0.30320355360840356, -1.0294946616915381,
+      -0.26977568648841127, 1.3013538618014195, -0.1169180707942967, 1.4640711366484924, 0.036357911259661868,
+      -0.24496693309728609, 1.0945577276210809, 2.1439070600254788, 1.002445430859205, -0.017445787066291962,
+      1.9820738947911511, 1.2780705867448319, -1.3563192891921367, -0.23334877416987382},
+     {-2.1117846931459332, 0.96341716260059906, -0.0049261376442155114, 2.0801272754047004, 1.2216268079803549,
+      1.6730763514192524, -2.9363475765907441, 0.77212228590226739, 0.30400071938666995, -1.0305960154312532,
+      -0.27146620136947303, 1.3027818018559421, -0.11623252683109733, 1.4625587404090361, 0.034415096487936392,
+      -0.24468799807522601, 1.0946336870199376, 2.1460474101393494, 1.001883634990357, -0.019207735385464775,
+      1.9831614766338459, 1.2777436426512585, -1.3570282770692286, -0.23150604348654247}},
+    {{-1.71961131582652, -1.0727580918459707, 1.5398174928006845, -2.252523033320819},
+     {-1.7207316255729075, -0.82269482406680439, 1.1135491275602758, -2.2089768252020083}},
+    {{3.3424980454866966, 3.5536673358090103, -0.4104741507435285, -1.0365577802241994, -0.36690649075371268,
+      1.5083176858582381},
+     {3.1016957938405079, 3.5129792813847787, -0.27249845117582405, -1.1971279406554056, -0.3319930715933791,
+      1.6134442998346332}}};
+
+TEST(HcodWarmStart, ImplicitReplayHoldsAReleasedRowAgainFromTheNextStage) {
+  // The previous step held the limits of variables 4, 2 and 5 for the task.
+  // At this step the task's multipliers release 4, then 2; the point then
+  // crosses 4's limit again (the posture pushes through it) while 5 has a
+  // wrong sign. The released row is held again, hard from the stage after
+  // the one that released it (the posture's), then 5 is released: certified
+  // by the 5th factorisation. With a released row never added again (before
+  // 2026-12-22) the replay gives up and the search takes 11 iterations.
+  const Result rw = warmSecondStep(kReleasedLimitCrossedAgain);
+  ASSERT_EQ(rw.active[0].size(), 1u);
+  EXPECT_EQ(rw.active[0][0].row, 4) << "the released limit, held again";
+  EXPECT_EQ(rw.active[0][0].side, BoundSide::Upper);
+  EXPECT_EQ(rw.warm_start, WarmStart::CertifiedImplicit);
+  EXPECT_EQ(rw.iterations, 5) << "the remembered set and 4 guesses, one factorisation each";
+}
+
+TEST(HcodWarmStart, ImplicitReplayHoldsACrossedReleasedRowBeforeActingOnAnotherSign) {
+  // The guesses release 3 and 4; then the point crosses 3's limit while 1
+  // has a wrong sign. Holding 3 again first, then releasing 1, certifies the
+  // set (5 factorisations). Releasing 1 first (wrong signs before crossed
+  // rows, as for every other crossed row) spends the guesses on rows 5 and 3
+  // and ends in a search of 14 iterations (measured).
+  const Result rw = warmSecondStep(kReleasedLimitCrossedBeforeAnotherSign);
+  EXPECT_EQ(rw.warm_start, WarmStart::CertifiedImplicit);
+  EXPECT_EQ(rw.iterations, 5) << "the remembered set and 4 guesses, one factorisation each";
+}
+
+TEST(HcodWarmStart, ImplicitReplayGuessesAnotherCrossedRowBeforeAReleasedOne) {
+  // The guesses release the limits of 0 and 4; the point then crosses 0's
+  // limit and 2's. A released row sat at its bound at the previous optimum,
+  // so it is always "crossed at once": guessed first, 0 comes back and the
+  // replay gives up (then a search of 11 iterations, measured). Crossed rows
+  // that no guess released come first: 2 is held and the set certified by
+  // the 4th factorisation.
+  const Result rw = warmSecondStep(kReleasedLimitsAndAnotherCrossed);
+  EXPECT_EQ(rw.warm_start, WarmStart::CertifiedImplicit);
+  EXPECT_EQ(rw.iterations, 4) << "the remembered set and 3 guesses, one factorisation each";
 }
 
 }  // namespace

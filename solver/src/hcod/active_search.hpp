@@ -65,9 +65,11 @@ class ActiveSearch {
   /// one crossed first on the segment from the previous solve's optimum
   /// (ws.u_previous) to ws.u, the most violated among rows crossed at once;
   /// -1 when none is violated. `violated` receives how many there are.
-  int firstCrossedRow(int levels, int& violated) const;
-  /// Guesses (rows added or released) the implicit replay may try.
-  static constexpr int kImplicitGuesses = 4;
+  /// The rows of `released` (num_released of them) come after every other
+  /// violated row.
+  int firstCrossedRow(int levels, int& violated, const int* released = nullptr, int num_released = 0) const;
+  /// Guesses (rows added, released, or released and added again) the implicit replay may try.
+  static constexpr int kImplicitGuesses = 6;
   /// Appends the remembered rows of block b (levels <= max_level) that still
   /// exist and are not active yet; stops and returns false when the block's
   /// preallocated size would be exceeded.

@@ -14,7 +14,7 @@
 // each stage's multipliers by one back substitution (eq. 39). A set with a
 // conflict is factorised in priority order instead
 // (implicit_replay_hierarchical.cpp). A failed test leads to a few guesses
-// (a violated row joins, a wrong-sign row leaves), each certified again;
+// (a violated row joins, else a wrong-sign row leaves), each certified again;
 // after that, damping, or a hard row that adds no rank, the explicit replay
 // (active_set_replay.cpp) takes over from the remembered set.
 #include <algorithm>
@@ -45,10 +45,15 @@ bool ActiveSearch::replayImplicitBasis() {
   // to the explicit path). Rows of the identity level or below are not guessed.
   const int guess_levels = identity_block >= 0 ? identity_block / 2 : p;
   // Guesses are undone when the replay gives up, so that the explicit path
-  // starts from the remembered set: row guess_row[i] was released from block
-  // guess_from[i], or added to block -1 - guess_from[i]. A released row is
-  // never added again (no cycling).
+  // starts from the remembered set, rows in their order (a block's order
+  // decides which of its dependent rows become N rows): row guess_row[i] was
+  // released from position guess_pos[i] of block guess_from[i] by the test
+  // of stage guess_stage[i], or added to block -1 - guess_from[i]; its side
+  // was guess_side[i]. A row is added at most once and released at most
+  // once before that (no cycling).
   int guess_row[kImplicitGuesses], guess_from[kImplicitGuesses];
+  int guess_stage[kImplicitGuesses], guess_pos[kImplicitGuesses];
+  signed char guess_side[kImplicitGuesses];
   int guesses = 0;
   auto undo = [&]() {
     for (int i = guesses - 1; i >= 0; --i) {
@@ -59,9 +64,24 @@ bool ActiveSearch::replayImplicitBasis() {
         r.block = -1;
       } else {
         r.block = guess_from[i];
-        ws_.blocks[guess_from[i]].rows.push_back(guess_row[i]);
+        auto& rows = ws_.blocks[guess_from[i]].rows;
+        rows.insert(rows.begin() + guess_pos[i], guess_row[i]);  // within capacity: it was there
       }
+      r.side = guess_side[i];
     }
+  };
+  // Guesses are made on the working set itself; `addRow` records one that
+  // adds `g` to block `gb` on the side the point violates.
+  auto addRow = [&](int g, int gb) {
+    RowInfo& r = ws_.rows[g];
+    guess_row[guesses] = g;
+    guess_side[guesses] = r.side;
+    guess_stage[guesses] = -1;
+    guess_pos[guesses] = -1;
+    guess_from[guesses++] = -1 - gb;
+    r.side = ws_.rowDot(g, ws_.u) < r.lb ? -1 : 1;
+    r.block = gb;
+    ws_.blocks[gb].rows.push_back(g);
   };
   for (;;) {
     const auto t0 = Clock::now();
@@ -80,8 +100,14 @@ bool ActiveSearch::replayImplicitBasis() {
     int release = -1;
     const bool signs = hierarchical ? certifyHierarchical(identity_block, release)
                                     : certifyImplicit(slots, identity_block, release);
+    // Rows released by a guess were at their bound at the previous optimum:
+    // "crossed at once" would always name them first, and the row the search
+    // would meet first is more often another one (humanoid step 41).
+    int released_rows[kImplicitGuesses], num_released = 0;
+    for (int i = 0; i < guesses; ++i)
+      if (guess_from[i] >= 0) released_rows[num_released++] = guess_row[i];
     int violated = 0;
-    const int add = firstCrossedRow(p, violated);
+    const int add = firstCrossedRow(p, violated, released_rows, num_released);
     ws_.t_warm += usSince(t1);
     if (signs && add < 0) {
       implicit_certified_ = true;
@@ -96,38 +122,56 @@ bool ActiveSearch::replayImplicitBasis() {
     // can clear several), so then it stops the replay only on a sign failure.
     const int needed = guesses == 0 || !signs ? violated + (signs ? 0 : 1) : 1;
     if (guesses + needed > kImplicitGuesses) break;
-    if (!signs) {
+    // Which guesses touched the crossed row already.
+    int released_by = -1;
+    bool added = false;
+    for (int i = 0; add >= 0 && i < guesses; ++i) {
+      if (guess_row[i] != add) continue;
+      if (guess_from[i] >= 0) released_by = i;
+      else added = true;
+    }
+    // A wrong sign is acted on first (the multipliers name the row to drop,
+    // the crossed rows follow from the set), except when the point crosses a
+    // row that a guess released: that release overshot, and the multipliers
+    // of a point beyond it say little (humanoid step 44: released in the hand
+    // stage, the row is needed again by the velocity stage; releasing more
+    // rows first spends the guesses for nothing). Always adding the crossed
+    // row first: 9.78 instead of 9.05 iterations per step on the first 800
+    // steps of the paper's self-collision stack (measured).
+    if (!signs && released_by < 0) {
       if (release < 0) break;  // an own row on the wrong side of its bound
       RowInfo& r = ws_.rows[release];
       Block& B = ws_.blocks[r.block];
-      B.rows.erase(std::find(B.rows.begin(), B.rows.end(), release));
+      const auto at = std::find(B.rows.begin(), B.rows.end(), release);
       guess_row[guesses] = release;
+      guess_side[guesses] = r.side;
+      guess_stage[guesses] = current_level_;  // the stage whose test failed
+      guess_pos[guesses] = static_cast<int>(at - B.rows.begin());
       guess_from[guesses++] = r.block;
+      B.rows.erase(at);
       r.block = -1;
       continue;
     }
-    RowInfo& r = ws_.rows[add];
-    bool released = false;
-    for (int i = 0; i < guesses; ++i) released = released || (guess_row[i] == add && guess_from[i] >= 0);
-    if (r.block >= 0 || r.level >= guess_levels || released) break;
+    const RowInfo& r = ws_.rows[add];
+    if (r.block >= 0 || r.level >= guess_levels || added) break;
     // A hard row from the stage after its own level on: where the search
     // would have met it at the latest (placed later, a fallback search of
-    // the next control step needs more iterations: measured).
-    const int gb = preBlock(r.level + 1);
-    Block& G = ws_.blocks[gb];
-    if (G.m() >= static_cast<int>(G.rows.capacity())) break;
-    r.side = ws_.rowDot(add, ws_.u) < r.lb ? -1 : 1;
-    r.block = gb;
-    G.rows.push_back(add);
-    guess_row[guesses] = add;
-    guess_from[guesses++] = -1 - gb;
+    // the next control step needs more iterations: measured). A row that a
+    // guess released because stage s needed it no more, and that the point
+    // then crosses, is held again from stage s + 1 on: stage s's optimum
+    // leaves it, a later stage's pushes back through it (the search, too,
+    // releases it in stage s and meets it again in a later one).
+    const int gb = released_by >= 0 ? preBlock(guess_stage[released_by] + 1) : preBlock(r.level + 1);
+    if (gb > 2 * p || (identity_block >= 0 && gb > identity_block)) break;  // no such stage before the identity level
+    if (ws_.blocks[gb].m() >= static_cast<int>(ws_.blocks[gb].rows.capacity())) break;
+    addRow(add, gb);
   }
   undo();
   ws_.u.setZero();  // the explicit replay starts from 0
   return false;
 }
 
-int ActiveSearch::firstCrossedRow(int levels, int& violated) const {
+int ActiveSearch::firstCrossedRow(int levels, int& violated, const int* released, int num_released) const {
   // The primal search's ratio test on the segment from the previous optimum
   // (feasible for the previous problem, close to feasible for this one) to
   // the replayed point: the row met first is the one a search from there
@@ -137,7 +181,7 @@ int ActiveSearch::firstCrossedRow(int levels, int& violated) const {
   // step 40, most violated 21, 20, 19; first crossed 20, 21, 7, the optimal
   // set).
   int first = -1;
-  double first_s = 2.0, first_v = 0.0;
+  double first_s = 4.0, first_v = 0.0;
   violated = 0;
   for (int g = 0; g < ws_.level_offset[levels]; ++g) {
     const double v = heldRowViolation(g);
@@ -148,7 +192,8 @@ int ActiveSearch::firstCrossedRow(int levels, int& violated) const {
     const bool below = au < r.lb;
     const double bound = below ? r.lb : r.ub;
     // Violated at the previous optimum too (the bound moved): crossed at 0.
-    const double s = (below ? a0 <= bound : a0 >= bound) ? 0.0 : (bound - a0) / (au - a0);
+    double s = (below ? a0 <= bound : a0 >= bound) ? 0.0 : (bound - a0) / (au - a0);
+    if (std::find(released, released + num_released, g) != released + num_released) s += 2.0;  // after the others
     if (s < first_s - 1e-12 || (s <= first_s + 1e-12 && v > first_v)) {
       first = g;
       first_s = s;
