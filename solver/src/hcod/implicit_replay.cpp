@@ -14,7 +14,7 @@
 // each stage's multipliers by one back substitution (eq. 39). A set with a
 // conflict is factorised in priority order instead
 // (implicit_replay_hierarchical.cpp). A failed test leads to a few guesses
-// (a violated row joins, else a wrong-sign row leaves), each certified again;
+// (a wrong-sign row leaves, or a violated row joins), each certified again;
 // after that, damping, or a hard row that adds no rank, the explicit replay
 // (active_set_replay.cpp) takes over from the remembered set.
 #include <algorithm>
@@ -49,8 +49,8 @@ bool ActiveSearch::replayImplicitBasis() {
   // decides which of its dependent rows become N rows): row guess_row[i] was
   // released from position guess_pos[i] of block guess_from[i] by the test
   // of stage guess_stage[i], or added to block -1 - guess_from[i]; its side
-  // was guess_side[i]. A row is added at most once and released at most
-  // once before that (no cycling).
+  // was guess_side[i]. A row is added at most once (no cycling; the
+  // guesses are few anyway).
   int guess_row[kImplicitGuesses], guess_from[kImplicitGuesses];
   int guess_stage[kImplicitGuesses], guess_pos[kImplicitGuesses];
   signed char guess_side[kImplicitGuesses];
