@@ -83,13 +83,19 @@ bool ActiveSearch::replayImplicitBasis() {
     r.block = gb;
     ws_.blocks[gb].rows.push_back(g);
   };
+  // Whether the set is known to hold a conflict: a guess that adds a row
+  // keeps every row that added no rank before adding none (the span in front
+  // of it only grows), so factorImplicit would fail again; a release may end
+  // the conflict.
+  bool conflict_known = false;
   for (;;) {
     const auto t0 = Clock::now();
     // A set with a conflict (a row that adds no rank) is factorised again in
     // priority order, its N rows kept (implicit_replay_hierarchical.cpp).
     bool target_done = false;
-    int slots = factorImplicit(identity_block, target_done);
+    int slots = conflict_known ? -1 : factorImplicit(identity_block, target_done);
     const bool hierarchical = slots < 0;
+    conflict_known = hierarchical;
     if (hierarchical) slots = factorHierarchical(identity_block);
     if (slots >= 0 && hierarchical) solveHierarchical(identity_block);
     else if (slots >= 0) solveImplicit(slots, identity_block, target_done);
@@ -150,6 +156,7 @@ bool ActiveSearch::replayImplicitBasis() {
       guess_from[guesses++] = r.block;
       B.rows.erase(at);
       r.block = -1;
+      conflict_known = false;
       continue;
     }
     const RowInfo& r = ws_.rows[add];
