@@ -44,44 +44,52 @@ bool ActiveSearch::replayImplicitBasis() {
   // one verified by the whole certificate (the search's own steps are left
   // to the explicit path). Rows of the identity level or below are not guessed.
   const int guess_levels = identity_block >= 0 ? identity_block / 2 : p;
-  // Guesses are undone when the replay gives up, so that the explicit path
-  // starts from the remembered set, rows in their order (a block's order
-  // decides which of its dependent rows become N rows): row guess_row[i] was
-  // released from position guess_pos[i] of block guess_from[i] by the test
-  // of stage guess_stage[i], or added to block -1 - guess_from[i]; its side
-  // was guess_side[i]. A row is added at most once (no cycling; the
-  // guesses are few anyway).
-  int guess_row[kImplicitGuesses], guess_from[kImplicitGuesses];
-  int guess_stage[kImplicitGuesses], guess_pos[kImplicitGuesses];
-  signed char guess_side[kImplicitGuesses];
+  // Guesses are made on the working set itself and undone, last first, when
+  // the replay gives up, so that the explicit path starts from the
+  // remembered set with its rows in their order (a block's order decides
+  // which of its dependent rows become N rows). A row is added at most once
+  // (no cycling; the guesses are few anyway).
+  struct Guess {
+    int row;
+    int block;          // the block it was released from, or added to
+    bool added;
+    int stage;          // released: the stage whose test failed
+    int pos;            // released: its position in the block
+    signed char side;   // its side before the guess
+  };
+  Guess guess[kImplicitGuesses];
   int guesses = 0;
   auto undo = [&]() {
     for (int i = guesses - 1; i >= 0; --i) {
-      RowInfo& r = ws_.rows[guess_row[i]];
-      if (guess_from[i] < 0) {
-        Block& G = ws_.blocks[-1 - guess_from[i]];
-        G.rows.erase(std::find(G.rows.begin(), G.rows.end(), guess_row[i]));
+      const Guess& q = guess[i];
+      RowInfo& r = ws_.rows[q.row];
+      auto& rows = ws_.blocks[q.block].rows;
+      if (q.added) {
+        rows.erase(std::find(rows.begin(), rows.end(), q.row));
         r.block = -1;
       } else {
-        r.block = guess_from[i];
-        auto& rows = ws_.blocks[guess_from[i]].rows;
-        rows.insert(rows.begin() + guess_pos[i], guess_row[i]);  // within capacity: it was there
+        rows.insert(rows.begin() + q.pos, q.row);  // within capacity: it was there
+        r.block = q.block;
       }
-      r.side = guess_side[i];
+      r.side = q.side;
     }
   };
-  // Guesses are made on the working set itself; `addRow` records one that
-  // adds `g` to block `gb` on the side the point violates.
+  // Adds row g to block gb on the side the point violates.
   auto addRow = [&](int g, int gb) {
     RowInfo& r = ws_.rows[g];
-    guess_row[guesses] = g;
-    guess_side[guesses] = r.side;
-    guess_stage[guesses] = -1;
-    guess_pos[guesses] = -1;
-    guess_from[guesses++] = -1 - gb;
+    guess[guesses++] = {g, gb, true, -1, -1, r.side};
     r.side = ws_.rowDot(g, ws_.u) < r.lb ? -1 : 1;
     r.block = gb;
     ws_.blocks[gb].rows.push_back(g);
+  };
+  // Releases row g, whose multiplier failed the test of stage `stage`.
+  auto releaseRow = [&](int g, int stage) {
+    RowInfo& r = ws_.rows[g];
+    auto& rows = ws_.blocks[r.block].rows;
+    const auto at = std::find(rows.begin(), rows.end(), g);
+    guess[guesses++] = {g, r.block, false, stage, static_cast<int>(at - rows.begin()), r.side};
+    rows.erase(at);
+    r.block = -1;
   };
   // Whether the set is known to hold a conflict: a guess that adds a row
   // keeps every row that added no rank before adding none (the span in front
@@ -111,7 +119,7 @@ bool ActiveSearch::replayImplicitBasis() {
     // would meet first is more often another one (humanoid step 41).
     int released_rows[kImplicitGuesses], num_released = 0;
     for (int i = 0; i < guesses; ++i)
-      if (guess_from[i] >= 0) released_rows[num_released++] = guess_row[i];
+      if (!guess[i].added) released_rows[num_released++] = guess[i].row;
     int violated = 0;
     const int add = firstCrossedRow(p, violated, released_rows, num_released);
     ws_.t_warm += usSince(t1);
@@ -132,9 +140,9 @@ bool ActiveSearch::replayImplicitBasis() {
     int released_by = -1;
     bool added = false;
     for (int i = 0; add >= 0 && i < guesses; ++i) {
-      if (guess_row[i] != add) continue;
-      if (guess_from[i] >= 0) released_by = i;
-      else added = true;
+      if (guess[i].row != add) continue;
+      if (guess[i].added) added = true;
+      else released_by = i;
     }
     // A wrong sign is acted on first (the multipliers name the row to drop,
     // the crossed rows follow from the set), except when the point crosses a
@@ -146,16 +154,7 @@ bool ActiveSearch::replayImplicitBasis() {
     // steps of the paper's self-collision stack (measured).
     if (!signs && released_by < 0) {
       if (release < 0) break;  // an own row on the wrong side of its bound
-      RowInfo& r = ws_.rows[release];
-      Block& B = ws_.blocks[r.block];
-      const auto at = std::find(B.rows.begin(), B.rows.end(), release);
-      guess_row[guesses] = release;
-      guess_side[guesses] = r.side;
-      guess_stage[guesses] = current_level_;  // the stage whose test failed
-      guess_pos[guesses] = static_cast<int>(at - B.rows.begin());
-      guess_from[guesses++] = r.block;
-      B.rows.erase(at);
-      r.block = -1;
+      releaseRow(release, current_level_);  // current_level_: the stage whose test failed
       conflict_known = false;
       continue;
     }
@@ -168,7 +167,7 @@ bool ActiveSearch::replayImplicitBasis() {
     // then crosses, is held again from stage s + 1 on: stage s's optimum
     // leaves it, a later stage's pushes back through it (the search, too,
     // releases it in stage s and meets it again in a later one).
-    const int gb = released_by >= 0 ? preBlock(guess_stage[released_by] + 1) : preBlock(r.level + 1);
+    const int gb = released_by >= 0 ? preBlock(guess[released_by].stage + 1) : preBlock(r.level + 1);
     if (gb > 2 * p || (identity_block >= 0 && gb > identity_block)) break;  // no such stage before the identity level
     if (ws_.blocks[gb].m() >= static_cast<int>(ws_.blocks[gb].rows.capacity())) break;
     addRow(add, gb);
