@@ -186,10 +186,12 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
   // such iteration (the dense last level of the scale cases: m = n). It is
   // recomputed after a full step, a release, or any refactorisation.
   bool own_t_ready = false;
+  own_res_ready_ = false;
   for (;;) {
     if (ws_.iterations >= max_iterations_) return Status::MaxIterations;
     ++ws_.iterations;
     computeTarget(own >= 0 ? own : last + 1, last, own >= 0 ? &own_t_ready : nullptr);
+    own_res_ready_ = false;
     ws_.d = ws_.ustar - ws_.u;
     int blocking = -1;
     signed char side = 0;
@@ -219,6 +221,10 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
       ws_.rows[g].side = static_cast<signed char>(-ws_.rows[g].side);
       continue;
     }
+    // Releasing a hard row moves neither u nor own's rows: the residuals that
+    // the multiplier test computed serve the next target (a dense own block's
+    // m x n product saved per release).
+    own_res_ready_ = own >= 0 && ws_.rows[g].block != own;
     deactivate(g, own);
   }
 }
@@ -243,8 +249,12 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
       s = ws_.own_t.head(r);
     } else {
       auto res = ws_.res.head(m);
-      ws_.rowProducts(B.rows, m, ws_.ustar, res);
-      for (int i = 0; i < m; ++i) res[i] = ws_.rows[B.rows[i]].target() - res[i];
+      if (own_t_ready && b == from && own_res_ready_) {
+        res = ws_.own_res.head(m);
+      } else {
+        ws_.rowProducts(B.rows, m, ws_.ustar, res);
+        for (int i = 0; i < m; ++i) res[i] = ws_.rows[B.rows[i]].target() - res[i];
+      }
       s.noalias() = B.W.topLeftCorner(m, r).transpose() * res;
       if (carried) ws_.own_t.head(r) = s;
       if (own_t_ready && b == from) *own_t_ready = carried;
@@ -388,6 +398,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
       const double au = au_rows[i];
       const double w = au - r.target();
       w_rows[i] = w;
+      ws_.own_res[i] = -w;
       if (r.equality) continue;
       const double scale = mtol * std::max(1.0, r.norm);
       if ((r.side > 0 && w < -scale) || (r.side < 0 && w > scale)) {

@@ -139,6 +139,8 @@ class ActiveSearch {
   WarmStart warm_start_ = WarmStart::Cold;
   int current_level_ = 0;
   bool has_inequalities_ = false;
+  /// ws.own_res holds the own block's residuals at ws.u (solveLevel, computeTarget).
+  bool own_res_ready_ = false;
 };
 
 }  // namespace hqp::detail

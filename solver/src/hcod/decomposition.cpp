@@ -127,15 +127,21 @@ constexpr int kLeftQrPanel = 24;
 /// decides the rank as everywhere else (the pivots of the two differ).
 constexpr double kLeftQrPivotMargin = 1e3;
 
-/// The left QR of the block's coordinates (ws.D, m x nf). Returns false, with
-/// the block, Y and ws.D untouched, when a pivot is not clearly above the rank
+/// Whether factorize tries the left QR on a block of m rows and nf free columns.
+bool leftQrCandidate(const Workspace& ws, int m, int nf, bool drop_dependent) {
+  return !drop_dependent && nf >= kLeftQrFrom && m >= nf && m <= ws.n;
+}
+
+/// The left QR of the block's coordinates (ws.D, m x nf; with x_ready, already
+/// in ws.hX, column-major). Returns false, with the block and Y untouched (and
+/// ws.D too; ws.hX is overwritten), when a pivot is not clearly above the rank
 /// threshold.
-bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold) {
+bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold, bool x_ready = false) {
   double max_norm = 0.0;
   for (int i = 0; i < m; ++i) max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
   const double safe = kLeftQrPivotMargin * threshold * std::max(1.0, max_norm);
-  auto X = ws.hX.topLeftCorner(m, nf);  // column-major copy, reduced in place (R above the diagonal)
-  X = ws.D.topLeftCorner(m, nf);
+  auto X = ws.hX.topLeftCorner(m, nf);  // column-major, reduced in place (R above the diagonal)
+  if (!x_ready) X = ws.D.topLeftCorner(m, nf);
   auto V = ws.hV.topLeftCorner(m, nf);  // the reflections' vectors, unit lower trapezoidal
   double* tau = ws.htau.data();
   for (int j0 = 0; j0 < nf; j0 += kLeftQrPanel) {
@@ -195,8 +201,8 @@ bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold)
     Q.noalias() -= Vp * St.transpose();
   }
   for (int i = 0; i < nf / 2; ++i) W.col(i).swap(W.col(nf - 1 - i));
-  for (int i = 0; i < nf; ++i)
-    for (int j = 0; j <= i; ++j) B.L(i, j) = X(nf - 1 - i, nf - 1 - j);
+  // L(i, j) = X(nf-1-i, nf-1-j), i >= j: column j of L is column nf-1-j of R, reversed.
+  for (int j = 0; j < nf; ++j) B.L.col(j).segment(j, nf - j) = X.col(nf - 1 - j).head(nf - j).reverse();
   for (int i = 0; i < nf / 2; ++i) {
     const int a = B.c0 + i, b = B.c0 + nf - 1 - i;
     if (ws.y_permutation) ws.swapBasisColumns(a, b);
@@ -211,9 +217,9 @@ bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold)
 /// relative to Y column B.c0) are in ws.D. The reflections are applied to the
 /// block's rows as they are found, and to Y's columns [c0, c0 + nf) at the end
 /// as one compact-WY block. Fills B.r, B.L, B.W.
-void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool drop_dependent = false) {
-  if (!drop_dependent && nf >= kLeftQrFrom && m >= nf && m <= ws.n && factorizeByLeftQr(ws, B, m, nf, threshold))
-    return;
+void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool drop_dependent = false,
+               bool try_left_qr = true) {
+  if (try_left_qr && leftQrCandidate(ws, m, nf, drop_dependent) && factorizeByLeftQr(ws, B, m, nf, threshold)) return;
   auto D = ws.D.topLeftCorner(m, nf);
   int r = 0;
   ws.nrows.clear();
@@ -337,10 +343,19 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold, bool drop_depend
   bool slice = first.bound_var < 0 && !ws.y_permutation;
   for (int i = 1; slice && i < m; ++i)
     slice = B.rows[i] == B.rows[0] + i && ws.rows[B.rows[i]].level == first.level && ws.rows[B.rows[i]].bound_var < 0;
-  if (slice && m > 1)
-    ws.D.topLeftCorner(m, nf).noalias() = ws.A.middleRows(B.rows[0], m) * ws.Y.rightCols(nf);
-  else
-    for (int i = 0; i < m; ++i) ws.rowCoordinates(B.rows[i], c0, ws.D.row(i).head(nf));
+  if (slice && m > 1) {
+    // The left QR reads the coordinates column by column: they are written
+    // there directly (a transposing copy of D less), D only if it fails.
+    const auto rows = ws.A.middleRows(B.rows[0], m);
+    if (leftQrCandidate(ws, m, nf, drop_dependent)) {
+      ws.hX.topLeftCorner(m, nf).noalias() = rows * ws.Y.rightCols(nf);
+      if (factorizeByLeftQr(ws, B, m, nf, threshold, /*x_ready=*/true)) return;
+    }
+    ws.D.topLeftCorner(m, nf).noalias() = rows * ws.Y.rightCols(nf);
+    factorize(ws, B, m, nf, threshold, drop_dependent, /*try_left_qr=*/false);
+    return;
+  }
+  for (int i = 0; i < m; ++i) ws.rowCoordinates(B.rows[i], c0, ws.D.row(i).head(nf));
   factorize(ws, B, m, nf, threshold, drop_dependent);
 }
 

@@ -135,6 +135,7 @@ bool Workspace::resize(const Problem& p) {
     hh_work.resize(std::max(n, cap_block_rows) + 1);
     res.resize(cap_block_rows);
     own_t.resize(cap_block_rows);
+    own_res.resize(cap_block_rows);
     lam_rows.resize(cap_block_rows);
     D.resize(cap_block_rows + 1, n);
     hX.resize(cap_block_rows + 2, n);

@@ -115,6 +115,10 @@ class Workspace {
   /// activations of a search so that computeTarget skips the residuals and the
   /// product with W (ActiveSearch::solveLevel).
   Eigen::VectorXd own_t;
+  /// e - A u of the current stage's own rows at ws.u, left by the multiplier
+  /// test of a full step for the next iteration's computeTarget when the row it
+  /// releases is not an own row (u and own's rows are then unchanged).
+  Eigen::VectorXd own_res;
   /// Coordinates of a block's rows while it is built; row-major: the
   /// reduction works row by row (eq. 19).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> D;
