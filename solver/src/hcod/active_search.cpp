@@ -307,10 +307,14 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
       // product with u needed.
       const double bound = ad > 0 ? r.ub : r.lb;
       if (std::abs(bound) == kInf) continue;
-      const double t = std::max((bound - ws_.rowDot(g, ws_.u)) / ad, 0.0);
+      constexpr double tie = 1e-14;
+      const double slack = bound - ws_.rowDot(g, ws_.u);
+      // Rows that cannot block (step to the bound beyond the best one, with a
+      // margin over the rounding of the division) skip the division.
+      if ((ad > 0 ? slack : -slack) > (best + tie) * std::abs(ad) * (1.0 + 1e-12)) continue;
+      const double t = std::max(slack / ad, 0.0);
       if (t >= 1.0) continue;
       const signed char s = ad > 0 ? 1 : -1;
-      constexpr double tie = 1e-14;
       const bool better = blocking < 0 || t < best - tie || (bland_ ? (t <= best + tie && g < blocking) : t < best);
       if (better) {
         best = t;
