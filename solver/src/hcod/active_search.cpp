@@ -419,12 +419,13 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
   backSubstitute(last_hard_block, [&](int g, double lam) {
     const RowInfo& r = ws_.rows[g];
     if (r.equality) return;
-    // Rows violated at their own level's optimum keep their frozen slack
-    // (eq. 36): only rows held exactly at a bound may be released.
-    const double au = ws_.rowDot(g, ws_.u);
-    if (violation(g, au) > ftol * (1 + std::abs(r.target()))) return;
     const double scale = mtol * std::max(1.0, r.norm);
     if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) return;
+    // Rows violated at their own level's optimum keep their frozen slack
+    // (eq. 36): only rows held exactly at a bound may be released. (Tested
+    // after the sign: most rows have the right one, and this needs a^T u.)
+    const double au = ws_.rowDot(g, ws_.u);
+    if (violation(g, au) > ftol * (1 + std::abs(r.target()))) return;
     ws_.scratch_rows.push_back(g);
     ws_.scratch_values.push_back(std::abs(lam) / std::max(r.norm, 1e-300));
   });
