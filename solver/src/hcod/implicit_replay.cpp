@@ -351,10 +351,10 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block, int& release) 
       if (lambda) (*lambda)[g] = lam;
       const RowInfo& r = ws_.rows[g];
       if (r.equality) continue;
-      const double au = X.row(s).head(s + 1).dot(y.head(s + 1));
-      if (violation(g, au) > ftol * (1 + std::abs(r.target()))) continue;  // keeps its frozen slack
       const double scale = mtol * std::max(1.0, r.norm);
       if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) continue;
+      const double au = X.row(s).head(s + 1).dot(y.head(s + 1));  // after the sign: most rows stop there
+      if (violation(g, au) > ftol * (1 + std::abs(r.target()))) continue;  // keeps its frozen slack
       const bool needed = id_level >= 0 && r.level < id_level && id_level < stage &&
                           levelNeedsRow(id_level, g, kCertifyNeedShare);
       const double how_wrong = std::abs(lam) / std::max(r.norm, 1e-300);

@@ -263,9 +263,10 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
         if (lambda) (*lambda)[g] = lam[i];
         const RowInfo& r_info = ws_.rows[g];
         if (r_info.equality) continue;
-        if (violation(g, ws_.rowDot(g, ws_.u)) > ftol * (1 + std::abs(r_info.target()))) continue;
         const double scale = mtol * std::max(1.0, r_info.norm);
         if (!((r_info.side > 0 && lam[i] < -scale) || (r_info.side < 0 && lam[i] > scale))) continue;
+        // After the sign (most rows stop there): rows that keep a frozen slack are not released.
+        if (violation(g, ws_.rowDot(g, ws_.u)) > ftol * (1 + std::abs(r_info.target()))) continue;
         bool needed = false;  // lexicographic rule, as wrongSignMultiplier
         for (int lv = r_info.level + 1; lv < k && !needed; ++lv) needed = levelNeedsRow(lv, g, kCertifyNeedShare);
         const double how_wrong = std::abs(lam[i]) / std::max(r_info.norm, 1e-300);
