@@ -375,8 +375,6 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
 }
 
 int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, double need_share) {
-  const double mtol = opt_.multiplier_tolerance;
-  const double ftol = opt_.feasibility_tolerance;
   int best = -1;
   double best_val = 0.0;
   flip = false;
@@ -403,9 +401,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
       const double w = au - r.target();
       w_rows[i] = w;
       ws_.own_res[i] = -w;
-      if (r.equality) continue;
-      const double scale = mtol * std::max(1.0, r.norm);
-      if ((r.side > 0 && w < -scale) || (r.side < 0 && w > scale)) {
+      if (wrongSign(g, w)) {
         const bool beyond_other = r.side > 0 ? au < r.lb : au > r.ub;
         consider(g, std::abs(w) / std::max(r.norm, 1e-300), beyond_other);
       }
@@ -417,15 +413,12 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
   ws_.scratch_rows.clear();
   ws_.scratch_values.clear();
   backSubstitute(last_hard_block, [&](int g, double lam) {
-    const RowInfo& r = ws_.rows[g];
-    if (r.equality) return;
-    const double scale = mtol * std::max(1.0, r.norm);
-    if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) return;
+    if (!wrongSign(g, lam)) return;
     // Rows violated at their own level's optimum keep their frozen slack
-    // (eq. 36): only rows held exactly at a bound may be released. (Tested
-    // after the sign: most rows have the right one, and this needs a^T u.)
-    const double au = ws_.rowDot(g, ws_.u);
-    if (violation(g, au) > ftol * (1 + std::abs(r.target()))) return;
+    // (eq. 36). Tested after the sign: most rows have the right one, and this
+    // needs a^T u.
+    if (!heldAtBound(g, ws_.rowDot(g, ws_.u))) return;
+    const RowInfo& r = ws_.rows[g];
     ws_.scratch_rows.push_back(g);
     ws_.scratch_values.push_back(std::abs(lam) / std::max(r.norm, 1e-300));
   });

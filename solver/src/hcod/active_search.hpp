@@ -3,6 +3,9 @@
 // time (Sec. XI) warm starts, and a last minimum-norm stage.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include "hqp/options.hpp"
 #include "workspace.hpp"
 
@@ -126,6 +129,22 @@ class ActiveSearch {
   template <typename Visit>
   void backSubstitute(int last, Visit&& visit);
   double violation(int g, double au) const;
+  /// lam (for an own row: its slack w) has the sign that would release
+  /// inequality row g from its side, beyond multiplier_tolerance x
+  /// max(1, ||row||) (eq. 38-39). False for equality rows.
+  /// (Inline: called for every active row of every multiplier test.)
+  bool wrongSign(int g, double lam) const {
+    const RowInfo& r = ws_.rows[g];
+    if (r.equality) return false;
+    const double scale = opt_.multiplier_tolerance * std::max(1.0, r.norm);
+    return (r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale);
+  }
+  /// Row g is at its bound at a^T u = au, within feasibility_tolerance (1 +
+  /// |bound|): only such rows may be released; a row beyond it keeps its
+  /// frozen slack (eq. 36).
+  bool heldAtBound(int g, double au) const {
+    return !(violation(g, au) > opt_.feasibility_tolerance * (1 + std::abs(ws_.rows[g].target())));
+  }
   std::int64_t rowId(int g) const;
   int findRow(int level, std::int64_t id) const;
 

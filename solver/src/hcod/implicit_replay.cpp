@@ -321,7 +321,6 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block, int& release) 
   const auto& X = ws_.ib_X;
   const auto& y = ws_.ib_y;
   auto& z = ws_.ib_z;
-  const double mtol = opt_.multiplier_tolerance;
   const double ftol = opt_.feasibility_tolerance;
   release = -1;
   for (int k = 0; k < p; ++k) ws_.level_lambda[k].setZero();
@@ -349,12 +348,10 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block, int& release) 
       z.head(s).noalias() -= lam * X.row(s).head(s).transpose();
       const int g = ws_.ib_slot_row[s];
       if (lambda) (*lambda)[g] = lam;
+      if (!wrongSign(g, lam)) continue;
+      // After the sign (most rows stop there): a row beyond its bound keeps its frozen slack.
+      if (!heldAtBound(g, X.row(s).head(s + 1).dot(y.head(s + 1)))) continue;
       const RowInfo& r = ws_.rows[g];
-      if (r.equality) continue;
-      const double scale = mtol * std::max(1.0, r.norm);
-      if (!((r.side > 0 && lam < -scale) || (r.side < 0 && lam > scale))) continue;
-      const double au = X.row(s).head(s + 1).dot(y.head(s + 1));  // after the sign: most rows stop there
-      if (violation(g, au) > ftol * (1 + std::abs(r.target()))) continue;  // keeps its frozen slack
       const bool needed = id_level >= 0 && r.level < id_level && id_level < stage &&
                           levelNeedsRow(id_level, g, kCertifyNeedShare);
       const double how_wrong = std::abs(lam) / std::max(r.norm, 1e-300);

@@ -188,8 +188,6 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
   const auto& y = ws_.ib_y;
   auto& z = ws_.ib_z;
   const int piv = ws_.ib_pivots;
-  const double mtol = opt_.multiplier_tolerance;
-  const double ftol = opt_.feasibility_tolerance;
   release = -1;
   for (int k = 0; k < p; ++k) ws_.level_lambda[k].setZero();
   const int stages = has_inequalities_ ? p + 1 : p;
@@ -211,11 +209,9 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
       const int c0 = ws_.ib_block_c0[b];
       for (int i = 0; i < m; ++i) {
         const int g = ws_.ib_slot_row[first + i];
-        const RowInfo& r = ws_.rows[g];
         const double w = ws_.ib_wrow[first + i];
         (*lambda)[g] = w;
-        const double scale = mtol * std::max(1.0, r.norm);
-        if (!r.equality && ((r.side > 0 && w < -scale) || (r.side < 0 && w > scale))) return false;
+        if (wrongSign(g, w)) return false;
       }
       if (ws_.ib_block_nrows[b] == 0) continue;  // exact rows: zero multipliers above
       if (c0 == ws_.n) {
@@ -261,12 +257,10 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
       for (int i = 0; i < m; ++i) {
         const int g = ws_.ib_slot_row[first + i];
         if (lambda) (*lambda)[g] = lam[i];
+        if (!wrongSign(g, lam[i])) continue;
+        // After the sign (most rows stop there): a row beyond its bound keeps its frozen slack.
+        if (!heldAtBound(g, ws_.rowDot(g, ws_.u))) continue;
         const RowInfo& r_info = ws_.rows[g];
-        if (r_info.equality) continue;
-        const double scale = mtol * std::max(1.0, r_info.norm);
-        if (!((r_info.side > 0 && lam[i] < -scale) || (r_info.side < 0 && lam[i] > scale))) continue;
-        // After the sign (most rows stop there): rows that keep a frozen slack are not released.
-        if (violation(g, ws_.rowDot(g, ws_.u)) > ftol * (1 + std::abs(r_info.target()))) continue;
         bool needed = false;  // lexicographic rule, as wrongSignMultiplier
         for (int lv = r_info.level + 1; lv < k && !needed; ++lv) needed = levelNeedsRow(lv, g, kCertifyNeedShare);
         const double how_wrong = std::abs(lam[i]) / std::max(r_info.norm, 1e-300);
