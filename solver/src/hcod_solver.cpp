@@ -75,47 +75,65 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
   }
   for (int k = 0; k < ws.levels; ++k) {
     const Level& L = p.levels[k];
-    // Row-major copy, the source (column-major, often not in cache: a
-    // trajectory of stored problems) read along its columns, 8 columns at a
-    // time: each source column is read contiguously and each row of ws.A (in
-    // cache from solve to solve) receives 8 consecutive entries at once.
+    const int m = L.rows();
+    const Eigen::Index ls = L.A.outerStride();
+    detail::RowInfo* rows = ws.rows.data() + ws.level_offset[k];
+    // Norms and non-zeros of the rows, read along the source's columns
+    // (column-major: contiguous, one vector operation per few rows). Then
+    // only the rows with more than one non-zero are copied row-major: a simple
+    // bound is read through bound_var and bound_coef, and a stack's bounds and
+    // scaled-identity levels (posture, velocity: n rows of one entry) are
+    // most of its entries (the humanoid stack: 66 of its 81 rows).
+    double* norm2 = ws.prep_norm2.data();
+    int* nnz = ws.prep_nnz.data();
+    for (int i = 0; i < m; ++i) norm2[i] = 0.0, nnz[i] = 0;
+    for (int j = 0; j < ws.n; ++j) {
+      const double* col = L.A.data() + static_cast<Eigen::Index>(j) * ls;
+      for (int i = 0; i < m; ++i) {
+        const double x = col[i];
+        norm2[i] += x * x;
+        nnz[i] += (x != 0.0);
+      }
+    }
+    int next_var = 0;  // bounds usually come in variable order: try the next variable first
+    int dense = 0;     // rows to copy, listed in prep_nnz's first entries (their row index)
+    for (int i = 0; i < m; ++i) {
+      detail::RowInfo& r = rows[i];
+      all_finite = all_finite && std::isfinite(norm2[i]);
+      r.norm = std::sqrt(norm2[i]);
+      if (nnz[i] == 1) {
+        int j = next_var < ws.n && L.A(i, next_var) != 0.0 ? next_var : 0;
+        while (L.A(i, j) == 0.0) ++j;
+        r.bound_var = j;
+        r.bound_coef = L.A(i, j);
+        next_var = j + 1;
+      } else {
+        nnz[dense++] = i;
+      }
+    }
+    // Row-major copy of the other rows, the source read along its columns, 8
+    // columns at a time: each source column is read contiguously and each row of
+    // ws.A (in cache from solve to solve) receives 8 consecutive entries at once.
     // (Eigen's transposing assignment reads the source along its rows, one
     // cache line per entry: measured 2 us of a 10 us warm step; one column at
     // a time, each write went to another line: 0.25-0.3 us more per humanoid
     // or collision step with the problem in cache, as a control loop has it.)
-    // Then one contiguous pass per row: non-zeros and norm.
-    {
-      const int m = L.rows();
+    if (dense > 0) {
       const Eigen::Index ld = ws.A.outerStride();
-      const Eigen::Index ls = L.A.outerStride();
       double* dst = ws.A.data() + static_cast<Eigen::Index>(ws.level_offset[k]) * ld;
       int j = 0;
       for (; j + 8 <= ws.n; j += 8) {
         const double* cols = L.A.data() + static_cast<Eigen::Index>(j) * ls;
-        for (int i = 0; i < m; ++i) {
+        for (int c = 0; c < dense; ++c) {
+          const int i = nnz[c];
           double* d = dst + i * ld + j;
           for (int q = 0; q < 8; ++q) d[q] = cols[q * ls + i];
         }
       }
       for (; j < ws.n; ++j) {
         const double* col = L.A.data() + static_cast<Eigen::Index>(j) * ls;
-        for (int i = 0; i < m; ++i) dst[i * ld + j] = col[i];
+        for (int c = 0; c < dense; ++c) dst[nnz[c] * ld + j] = col[nnz[c]];
       }
-    }
-    int next_var = 0;  // bounds usually come in variable order: try the next variable first
-    for (int i = 0; i < L.rows(); ++i) {
-      detail::RowInfo& r = ws.rows[ws.level_offset[k] + i];
-      const auto a = ws.A.row(ws.level_offset[k] + i);
-      const double norm2 = a.squaredNorm();
-      all_finite = all_finite && std::isfinite(norm2);
-      if ((a.array() != 0.0).count() == 1) {
-        int j = next_var < ws.n && a[next_var] != 0.0 ? next_var : 0;
-        while (a[j] == 0.0) ++j;
-        r.bound_var = j;
-        r.bound_coef = a[j];
-        next_var = j + 1;
-      }
-      r.norm = std::sqrt(norm2);
     }
     detectScaledIdentity(ws, k, L);
   }

@@ -80,8 +80,12 @@ class Workspace {
   const Problem* problem = nullptr;
   /// Every row of the problem, stacked level after level, row-major (copied by
   /// each solve): the search reads rows, and a column-major A makes each row a
-  /// strided access.
+  /// strided access. Rows with one non-zero (simple bounds, RowInfo::bound_var)
+  /// are not copied: every reader of A takes their bound_var and bound_coef.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A;
+  /// prepareRows' scratch, one entry per row of a level: squared norms, non-zeros.
+  Eigen::VectorXd prep_norm2;
+  std::vector<int> prep_nnz;
 
   /// Per level: c when the level is c I u = t (all variables, equalities), else 0;
   /// and t in variable order.
