@@ -457,15 +457,33 @@ void evaluate(std::vector<Target>& targets, const std::vector<Measurement>& ms) 
 
 // ---------------------------------------------------------------- output
 
+/// The processor as /proc/cpuinfo names it, with its family and model (a virtual machine's
+/// "model name" may be only the vendor's line, e.g. "AMD EPYC", for processors whose speed
+/// differs by 2x) and the widest vector instructions this binary was compiled for: the
+/// figures of one run are comparable only with runs on the same processor and build.
 std::string cpuModel() {
   std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) {
-      auto pos = line.find(':');
-      return pos == std::string::npos ? line : line.substr(pos + 2);
-    }
-  return "unknown";
+  std::string line, name = "unknown", family, model;
+  auto value = [&](const std::string& l) {
+    const auto pos = l.find(':');
+    return pos == std::string::npos || pos + 2 > l.size() ? std::string() : l.substr(pos + 2);
+  };
+  while (std::getline(f, line) && line.find_first_not_of(" \t") != std::string::npos) {
+    if (line.rfind("model name", 0) == 0) name = value(line);
+    else if (line.rfind("cpu family", 0) == 0) family = value(line);
+    else if (line.rfind("model", 0) == 0 && line.rfind("model name", 0) != 0) model = value(line);
+  }
+  if (!family.empty()) name += ", family " + family + " model " + model;
+#if defined(__AVX512F__)
+  name += ", AVX-512";
+#elif defined(__AVX2__)
+  name += ", AVX2";
+#elif defined(__AVX__)
+  name += ", AVX";
+#else
+  name += ", SSE2";
+#endif
+  return name;
 }
 
 std::string jsonEscape(const std::string& s) {
