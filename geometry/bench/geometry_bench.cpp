@@ -111,6 +111,34 @@ void bench(const std::string& label, const std::string& urdf, const std::string&
     std::printf("    per pass: %.1f pairs past the broad phase, %.1f within the margin\n",
                 double(narrow) / (iterations + 50), double(active) / (iterations + 50));
   }
+  // The collision process's pass with its defaults (components/collision: d_i 0.05, d_s 0.005,
+  // d_inc 0.19, plane rows, at most 4 per pair): the distances, then the plane damper rows.
+  DistanceOptions opt;
+  opt.margin = 0.19;
+  DamperParams params;
+  params.d_inc = 0.19;
+  const PlaneDamperOptions plane;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(c.pairs.size()) * plane.max_rows_per_pair, m.nv);
+  Eigen::VectorXd lb(A.rows());
+  long rows = 0;
+  report("distances + plane damper rows, d_inc 190 mm", iterations, [&](int i) {
+    forwardKinematics(m, d, qs[i % qs.size()]);
+    computeDistances(m, d, c, cd, opt);
+    rows += fillPlaneDamperRows(m, d, c, cd, params, plane, A, lb);
+  });
+  std::printf("    per pass: %.1f plane rows\n", double(rows) / (iterations + 50));
+  // The plane rows alone: each configuration's kinematics and distances computed beforehand.
+  std::vector<Data> datas;
+  std::vector<CollisionData> cdatas;
+  for (const auto& q : qs) {
+    datas.emplace_back(m);
+    cdatas.emplace_back(m, c);
+    forwardKinematics(m, datas.back(), q);
+    computeDistances(m, datas.back(), c, cdatas.back(), opt);
+  }
+  report("plane damper rows alone, d_inc 190 mm", iterations, [&](int i) {
+    fillPlaneDamperRows(m, datas[i % qs.size()], c, cdatas[i % qs.size()], params, plane, A, lb);
+  });
 }
 
 

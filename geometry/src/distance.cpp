@@ -196,6 +196,7 @@ CollisionData::CollisionData(const Model& model, const CollisionModel& collision
   for (const CollisionBody& b : collision.bodies)
     if (b.hull_graph) max_vertices = std::max(max_vertices, b.hull_graph->vertices.size());
   plane_candidates.reserve(max_vertices);
+  hull_walk.reserve(max_vertices);
   request.enable_nearest_points = true;
   request.enable_signed_distance = true;
   request.gjk_solver_type = fcl::GST_LIBCCD;
@@ -244,6 +245,8 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
       fcl::detail::GJKDistance<double>(&s1, &support, &s2, &support, 1000, cdata.request.distance_tolerance, &d,
                                        &out.p_W1, &out.p_W2);
       if (!(d > 0.0 && certifySeparation(s1, s2, cdata, d, out))) n_set = penetration(s1, s2, cdata, d, out);
+      out.vertex1 = *s1.seed;
+      out.vertex2 = *s2.seed;
     }
     out.distance = d;
     const Eigen::Vector3d diff = out.p_W1 - out.p_W2;
@@ -320,17 +323,28 @@ struct PlaneInG {
 
 /// b's closest feature: its vertices within tol of the plane through p with normal m (b on the
 /// side m.x >= m.p). size: 1 vertex, 2 edge, 3 or more face (1 for a round body); extent: the
-/// farthest of them from p.
+/// farthest of them from p. A hull's are found by walking up from its lowest vertex
+/// (hull_walk.hpp; `start`: where the descent to it begins), a box's by its 8 corners.
 struct Feature {
   int size = 1;
   double extent = 0.0;
 };
 Feature closestFeature(const CollisionBody& b, const Eigen::Isometry3d& X_WG, const Eigen::Vector3d& m,
-                       const Eigen::Vector3d& p, double tol) {
+                       const Eigen::Vector3d& p, double tol, int start, HullWalk& walk) {
   const int nvtx = vertexCount(b);
   if (nvtx == 0) return {};
   const PlaneInG plane(X_WG, m, p);
   Feature f{0, 0.0};
+  if (b.shape.type == ShapeType::kConvex) {
+    walkHullUpwards(*b.hull_graph, plane.m_G, start, walk, [&](int i, double value) {
+      if (value - plane.h > tol) return false;
+      ++f.size;
+      f.extent = std::max(f.extent, (vertexW(b, X_WG, i) - p).norm());
+      return true;
+    });
+    f.size = std::max(f.size, 1);
+    return f;
+  }
   for (int i = 0; i < nvtx; ++i) {
     if (plane.offset(vertexG(b, i)) > tol) continue;
     ++f.size;
@@ -360,8 +374,10 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
     // The host carries the plane: the body with the higher-dimensional closest feature (a face
     // against an edge), or of two faces (edges) the larger one. The bound is tight to first order
     // when the guest's closest vertices lie over the host's feature; otherwise only conservative.
-    const Feature f1 = closestFeature(b1, X1, d.n_W, d.p_W1, options.feature_tolerance);
-    const Feature f2 = closestFeature(b2, X2, -d.n_W, d.p_W2, options.feature_tolerance);
+    const Feature f1 = closestFeature(b1, X1, d.n_W, d.p_W1, options.feature_tolerance,
+                                      d.vertex1, cdata.hull_walk);
+    const Feature f2 = closestFeature(b2, X2, -d.n_W, d.p_W2, options.feature_tolerance,
+                                      d.vertex2, cdata.hull_walk);
     const int dim1 = std::min(f1.size, 3), dim2 = std::min(f2.size, 3);
     const bool host1 = dim1 != dim2 ? dim1 > dim2 : f1.extent >= f2.extent;
     const CollisionBody& guest = host1 ? b2 : b1;
@@ -382,9 +398,21 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
     auto& cand = cdata.plane_candidates;
     cand.clear();
     const PlaneInG plane(Xg, m, p_host);
-    for (int i = 0; i < nvtx; ++i) {
-      const double g = plane.offset(vertexG(guest, i));
-      if (g <= params.inclusion()) cand.emplace_back(g, i);
+    const int limit = std::min(options.max_rows_per_pair, capacity - rows);
+    if (guest.shape.type == ShapeType::kConvex) {
+      // The guest's vertices closest to the plane, in order, as many as the pair takes.
+      walkHullUpwards(*guest.hull_graph, plane.m_G, host1 ? d.vertex2 : d.vertex1,
+                      cdata.hull_walk, [&](int i, double value) {
+                        const double g = value - plane.h;
+                        if (g > params.inclusion() || static_cast<int>(cand.size()) >= limit) return false;
+                        cand.emplace_back(g, i);
+                        return true;
+                      });
+    } else {
+      for (int i = 0; i < nvtx; ++i) {
+        const double g = plane.offset(vertexG(guest, i));
+        if (g <= params.inclusion()) cand.emplace_back(g, i);
+      }
     }
     if (cand.empty()) {  // cannot happen beyond rounding (the witness vertex has g = d <= inclusion)
       A.row(rows) = d.J_d;
@@ -393,8 +421,8 @@ int fillPlaneDamperRows(const Model& model, const Data& data, const CollisionMod
       ++rows;
       continue;
     }
-    const int take = std::min({static_cast<int>(cand.size()), options.max_rows_per_pair, capacity - rows});
-    std::partial_sort(cand.begin(), cand.begin() + take, cand.end());
+    const int take = std::min(static_cast<int>(cand.size()), limit);
+    std::partial_sort(cand.begin(), cand.begin() + take, cand.end());  // a hull's come sorted
     for (int c = 0; c < take; ++c) {
       const Eigen::Vector3d y = vertexW(guest, Xg, cand[static_cast<size_t>(c)].second);
       // d/dt [n^T (p_host - y)] with the plane attached to the host: the host's point velocity at

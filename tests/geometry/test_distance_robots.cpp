@@ -3,6 +3,7 @@
 // pairs when the draws produce them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -313,4 +314,58 @@ TEST(DistanceRobots, SimplifiedHullsUnderestimateByAtMostTheInflation) {
   }
   std::cout << "checked " << checked << " pairs, largest underestimate " << worst * 1e3 << " mm\n";
   EXPECT_GT(checked, 50);
+}
+
+// walkHullUpwards (hull_walk.hpp, used by the plane damper rows) visits a hull's vertices in
+// increasing order of m.v from any start: on every hull of every shipped robot, for random
+// directions and starts, the first k values it visits are the k smallest of a full scan, and a
+// walk stopped at a level visits exactly the vertices below it.
+TEST(DistanceRobots, HullWalkVisitsVerticesInIncreasingOrder) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss;
+  int hulls = 0, walks = 0;
+  for (const auto& files : test::shippedRobots()) {
+    Scene scene(files);
+    HullWalk walk;
+    for (const CollisionBody& b : scene.r.c.bodies) {
+      if (b.shape.type != ShapeType::kConvex || !b.hull_graph) continue;
+      const HullGraph& g = *b.hull_graph;
+      const int nv = static_cast<int>(g.vertices.size());
+      walk.reserve(g.vertices.size());
+      ++hulls;
+      for (int t = 0; t < 20; ++t) {
+        const Eigen::Vector3d m = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+        std::vector<double> all;
+        for (const auto& v : g.vertices) all.push_back(m.dot(v));
+        std::sort(all.begin(), all.end());
+        const int start = std::uniform_int_distribution<int>(0, nv - 1)(rng);
+        const std::string where = files.name + " " + b.name + " walk " + std::to_string(t);
+        // Every vertex, in order.
+        std::vector<double> seen;
+        std::vector<char> visited(nv, 0);
+        const int low = walkHullUpwards(g, m, start, walk, [&](int i, double value) {
+          EXPECT_FALSE(visited[i]) << where;
+          visited[i] = 1;
+          EXPECT_DOUBLE_EQ(value, m.dot(g.vertices[i])) << where;
+          seen.push_back(value);
+          return true;
+        });
+        ASSERT_EQ(static_cast<int>(seen.size()), nv) << where;
+        EXPECT_EQ(m.dot(g.vertices[low]), all.front()) << where;
+        for (int i = 0; i < nv; ++i) ASSERT_EQ(seen[i], all[i]) << where << " position " << i;
+        // Stopped at a level 5 mm above the lowest: the same vertices as the scan below it.
+        const double level = all.front() + 0.005;
+        int below = 0;
+        walkHullUpwards(g, m, start, walk, [&](int, double value) {
+          if (value > level) return false;
+          ++below;
+          return true;
+        });
+        EXPECT_EQ(below, static_cast<int>(std::upper_bound(all.begin(), all.end(), level) - all.begin())) << where;
+        ++walks;
+      }
+    }
+  }
+  std::cout << "checked " << walks << " walks on " << hulls << " hulls\n";
+  EXPECT_GT(hulls, 20);
 }

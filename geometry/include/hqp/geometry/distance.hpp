@@ -11,6 +11,7 @@
 
 #include "hqp/geometry/collision_model.hpp"
 #include "hqp/geometry/data.hpp"
+#include "hqp/geometry/hull_walk.hpp"
 #include "hqp/geometry/model.hpp"
 
 namespace hqp::geometry {
@@ -23,6 +24,9 @@ struct PairDistance {
   Eigen::Vector3d p_W2 = Eigen::Vector3d::Zero();  ///< witness point on body 2
   Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  ///< unit normal from body 2 to body 1
   Eigen::RowVectorXd J_d;        ///< 1 x nv, d_dot = J_d v; J_d = n^T (J_p1 - J_p2)
+  /// Hulls: the last support vertex of body 1 / 2 in this pair's narrow phase, next to the
+  /// witness (where fillPlaneDamperRows' walks on the hull start); 0 otherwise.
+  int vertex1 = 0, vertex2 = 0;
 };
 
 /// Buffers of computeDistances(). Construct after the CollisionModel is complete.
@@ -38,6 +42,7 @@ struct CollisionData {
   int num_narrow_phase = 0;                 ///< pairs that passed the broad phase
   std::vector<int> support_seed;            ///< per body: last extreme hull vertex (warm start)
   std::vector<std::pair<double, int>> plane_candidates;  ///< scratch of fillPlaneDamperRows (reserved)
+  HullWalk hull_walk;  ///< scratch of fillPlaneDamperRows: hull vertices near a plane (reserved)
   /// Narrow phase: false (default) runs FCL's libccd GJK (fcl::detail::GJKDistance, the GJK
   /// behind fcl::distance with GST_LIBCCD) with our own support functions (hill climbing on the
   /// hull's vertex graph from the last extreme vertex, without allocation); its separated answers
