@@ -222,6 +222,7 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
   const bool round1 = b1.shape.type == ShapeType::kSphere || b1.shape.type == ShapeType::kCapsule;
   const bool round2 = b2.shape.type == ShapeType::kSphere || b2.shape.type == ShapeType::kCapsule;
   out.pair = pair;
+  out.vertex1 = out.vertex2 = 0;
   if (round1 && round2) {
     const double h1 = b1.shape.type == ShapeType::kCapsule ? 0.5 * b1.shape.length : 0.0;
     const double h2 = b2.shape.type == ShapeType::kCapsule ? 0.5 * b2.shape.length : 0.0;
