@@ -49,6 +49,12 @@ struct SupportShape {
   Eigen::Matrix3d R;  // R_WG
   Eigen::Vector3d p;  // p_WG
   int* seed;          // warm start of the hull walk
+  /// When set, the first query is answered along first_dir_W instead of the direction asked:
+  /// libccd's GJK starts along a fixed axis, so that each pair's hill climb first ran to the
+  /// extreme vertex along x and back. Any point of the shape is a valid first point of GJK;
+  /// only the later queries must be extreme along their direction.
+  mutable bool first_query_warm = false;
+  Eigen::Vector3d first_dir_W = Eigen::Vector3d::Zero();
   /// The shape's extreme point along dir_W (in W): the support function of our GJK and EPA.
   Eigen::Vector3d operator()(const Eigen::Vector3d& dir_W) const;
 };
@@ -75,7 +81,12 @@ int extremeVertex(const HullGraph& g, const Eigen::Vector3d& d, int start) {
 /// libccd support function (same conventions as FCL's supportBox/Cyl/Cap/Sphere/Convex).
 void support(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* out) {
   const SupportShape& s = *static_cast<const SupportShape*>(obj);
-  const Eigen::Vector3d d = s.R.transpose() * Eigen::Vector3d(dir_W->v[0], dir_W->v[1], dir_W->v[2]);
+  Eigen::Vector3d dir(dir_W->v[0], dir_W->v[1], dir_W->v[2]);
+  if (s.first_query_warm) {
+    s.first_query_warm = false;
+    dir = s.first_dir_W;
+  }
+  const Eigen::Vector3d d = s.R.transpose() * dir;
   const ShapeSpec& shape = s.body->shape;
   Eigen::Vector3d x;
   switch (shape.type) {
@@ -132,7 +143,12 @@ bool certifySeparation(const SupportShape& s1, const SupportShape& s2, Collision
   const double lower = n.dot(s1(-n)) - n.dot(s2(n));
   if (d - lower <= cdata.certify_tolerance) return true;
   const detail::GjkResult g = detail::gjkDistance(s1, s2, n, 0.1 * cdata.certify_tolerance);
-  if (g.separated && g.distance <= d) {
+  if (g.separated) {
+    // Certified: the true distance lies in [g.distance - g.gap, g.distance], and the plane
+    // bound along its own normal holds. It replaces libccd's answer even when 1e-10 above it:
+    // on iCub's l_hip_1 - r_hip_1 libccd's distance was right to 1e-10 but its normal tilted,
+    // its plane bound 4.8 um low, and keeping libccd's answer (before: only a smaller distance
+    // replaced it) fell to that loose bound.
     ++cdata.num_recomputed;
     d = g.distance;
     out.p_W1 = g.p1;
@@ -240,6 +256,16 @@ void computePairDistance(const Model& model, const Data& data, const CollisionMo
     } else {
       SupportShape s1{&b1, cdata.X_WG[i1].linear(), cdata.X_WG[i1].translation(), &cdata.support_seed[i1]};
       SupportShape s2{&b2, cdata.X_WG[i2].linear(), cdata.X_WG[i2].translation(), &cdata.support_seed[i2]};
+      // GJK's first point on the line between the bounding spheres' centres c (from 2 to 1):
+      // body 1 along -c, body 2 along c, the side of the closest points. From the configuration
+      // only (not from the last pass): the witness points, not unique between parallel faces,
+      // stay a function of the state.
+      const Eigen::Vector3d c = cdata.p_WS[i1] - cdata.p_WS[i2];
+      if (c.squaredNorm() > 0) {
+        s1.first_query_warm = s2.first_query_warm = true;
+        s1.first_dir_W = -c;
+        s2.first_dir_W = c;
+      }
       // FCL's GJKSolver_libccd defaults: 1000 iterations; tolerance as fcl::distance would use.
       // libccd's GJK only (GJKDistance: -1 when the shapes overlap); its EPA, behind
       // GJKSignedDistance, can abort the process (epa_penetration.hpp): overlaps go to ours.
