@@ -59,25 +59,6 @@ struct SupportShape {
   Eigen::Vector3d operator()(const Eigen::Vector3d& dir_W) const;
 };
 
-/// Extreme vertex of a hull along d (in G): steepest ascent on the vertex graph. On a convex
-/// polytope a vertex with no strictly better neighbour is a global maximum.
-int extremeVertex(const HullGraph& g, const Eigen::Vector3d& d, int start) {
-  int v = start;
-  double best = d.dot(g.vertices[v]);
-  for (bool moved = true; moved;) {
-    moved = false;
-    const int end = g.offsets[v + 1];
-    int next = v;
-    for (int k = g.offsets[v]; k < end; ++k) {
-      const int n = g.neighbors[k];
-      const double value = d.dot(g.vertices[n]);
-      if (value > best) best = value, next = n, moved = true;
-    }
-    v = next;
-  }
-  return v;
-}
-
 /// libccd support function (same conventions as FCL's supportBox/Cyl/Cap/Sphere/Convex).
 void support(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* out) {
   const SupportShape& s = *static_cast<const SupportShape*>(obj);

@@ -21,6 +21,26 @@
 
 namespace hqp::geometry {
 
+/// Extreme vertex of a hull along d (in the hull's frame): steepest ascent on the vertex graph
+/// from `start`. On a convex polytope a vertex with no strictly better neighbour is a global
+/// maximum. The support function of the narrow phase, and walkHullUpwards' descent.
+inline int extremeVertex(const HullGraph& g, const Eigen::Vector3d& d, int start) {
+  int v = start;
+  double best = d.dot(g.vertices[v]);
+  for (bool moved = true; moved;) {
+    moved = false;
+    const int end = g.offsets[v + 1];
+    int next = v;
+    for (int k = g.offsets[v]; k < end; ++k) {
+      const int n = g.neighbors[k];
+      const double value = d.dot(g.vertices[n]);
+      if (value > best) best = value, next = n, moved = true;
+    }
+    v = next;
+  }
+  return v;
+}
+
 /// Scratch of walkHullUpwards: no allocation once reserved for the largest hull.
 struct HullWalk {
   std::vector<unsigned> mark;                 ///< mark[v] == stamp: v entered the frontier in this walk
@@ -40,18 +60,8 @@ template <typename Visit>
 int walkHullUpwards(const HullGraph& g, const Eigen::Vector3d& m, int start, HullWalk& w, Visit&& visit) {
   const int nv = static_cast<int>(g.vertices.size());
   if (nv == 0) return -1;
-  int low = (start >= 0 && start < nv) ? start : 0;
-  double low_value = m.dot(g.vertices[low]);
-  for (bool moved = true; moved;) {  // steepest descent: a vertex with no lower neighbour is the lowest
-    moved = false;
-    int next = low;
-    for (int k = g.offsets[low]; k < g.offsets[low + 1]; ++k) {
-      const int n = g.neighbors[k];
-      const double value = m.dot(g.vertices[n]);
-      if (value < low_value) low_value = value, next = n, moved = true;
-    }
-    low = next;
-  }
+  const int low = extremeVertex(g, -m, (start >= 0 && start < nv) ? start : 0);
+  const double low_value = m.dot(g.vertices[low]);
   if (++w.stamp == 0) {  // the stamp wrapped: every mark could match again
     std::fill(w.mark.begin(), w.mark.end(), 0u);
     w.stamp = 1;
