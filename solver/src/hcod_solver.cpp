@@ -84,15 +84,36 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
     // bound is read through bound_var and bound_coef, and a stack's bounds and
     // scaled-identity levels (posture, velocity: n rows of one entry) are
     // most of its entries (the humanoid stack: 66 of its 81 rows).
-    double* norm2 = ws.prep_norm2.data();
+    // Four columns per pass (each row's accumulators are loaded and stored once
+    // per four columns instead of once per column), the counts as doubles (one
+    // vector width with the norms): 109k -> 100k instructions per humanoid
+    // time-warm step (callgrind, the whole solve).
+    double* __restrict norm2 = ws.prep_norm2.data();
+    double* __restrict count = ws.prep_count.data();
     int* nnz = ws.prep_nnz.data();
-    for (int i = 0; i < m; ++i) norm2[i] = 0.0, nnz[i] = 0;
-    for (int j = 0; j < ws.n; ++j) {
-      const double* col = L.A.data() + static_cast<Eigen::Index>(j) * ls;
-      for (int i = 0; i < m; ++i) {
-        const double x = col[i];
-        norm2[i] += x * x;
-        nnz[i] += (x != 0.0);
+    for (int i = 0; i < m; ++i) norm2[i] = 0.0, count[i] = 0.0;
+    {
+      // The squares are added in column order, as one column at a time would.
+      auto nz = [](double x) { return x != 0.0 ? 1.0 : 0.0; };
+      const double* a = L.A.data();
+      int j = 0;
+      for (; j + 4 <= ws.n; j += 4) {
+        const double* __restrict c0 = a + static_cast<Eigen::Index>(j) * ls;
+        const double* __restrict c1 = c0 + ls;
+        const double* __restrict c2 = c1 + ls;
+        const double* __restrict c3 = c2 + ls;
+        for (int i = 0; i < m; ++i) {
+          const double x0 = c0[i], x1 = c1[i], x2 = c2[i], x3 = c3[i];
+          norm2[i] = norm2[i] + x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3;
+          count[i] += (nz(x0) + nz(x1)) + (nz(x2) + nz(x3));
+        }
+      }
+      for (; j < ws.n; ++j) {
+        const double* __restrict col = a + static_cast<Eigen::Index>(j) * ls;
+        for (int i = 0; i < m; ++i) {
+          norm2[i] += col[i] * col[i];
+          count[i] += nz(col[i]);
+        }
       }
     }
     int next_var = 0;  // bounds usually come in variable order: try the next variable first
@@ -101,7 +122,7 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
       detail::RowInfo& r = rows[i];
       all_finite = all_finite && std::isfinite(norm2[i]);
       r.norm = std::sqrt(norm2[i]);
-      if (nnz[i] == 1) {
+      if (count[i] == 1.0) {
         int j = next_var < ws.n && L.A(i, next_var) != 0.0 ? next_var : 0;
         while (L.A(i, j) == 0.0) ++j;
         r.bound_var = j;

@@ -83,8 +83,11 @@ class Workspace {
   /// strided access. Rows with one non-zero (simple bounds, RowInfo::bound_var)
   /// are not copied: every reader of A takes their bound_var and bound_coef.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A;
-  /// prepareRows' scratch, one entry per row of a level: squared norms, non-zeros.
+  /// prepareRows' scratch, one entry per row of a level: squared norms, non-zero
+  /// counts (as doubles: the pass over the columns is then one vector type), and
+  /// the indices of the rows to copy.
   Eigen::VectorXd prep_norm2;
+  Eigen::VectorXd prep_count;
   std::vector<int> prep_nnz;
 
   /// Per level: c when the level is c I u = t (all variables, equalities), else 0;
