@@ -310,6 +310,9 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
         for (int j = r + 1; j < nf; ++j) v[j] = at(g, c0 + j) * scale;
         at(g, c0 + r) = beta;
         ws.eq_tau[c0 + r] = tau;
+        // The level's next rows first: the next pivot waits for them, T does not
+        // (its column is then computed while the next row's reflection is formed).
+        if (i + 1 < m) reflectRows(Mc0 + g + 1, ldr, m - i - 1, v, r, nf, tau, rn + i + 1);
         // T(0:r, r) = -tau T(0:r, 0:r) V(:, 0:r)^T v_r (larft), a sum of T's
         // columns. The columns are zero below their diagonal up to the level's last
         // packet (tp), so that the packets' extra lanes get 0.
@@ -325,7 +328,6 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
           }
         }
         Tr[r] = tau;
-        if (i + 1 < m) reflectRows(Mc0 + g + 1, ldr, m - i - 1, v, r, nf, tau, rn + i + 1);
         ws.lrow_of[r] = i;
         ++r;
       } else {
