@@ -5,6 +5,7 @@
 // required block gives hold commands until it is back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "child_process.hpp"
@@ -93,6 +94,7 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
 
   Collector<hqp::msg::JointVelocityCommand> commands;
   Collector<hqp::msg::SolverDiagnostics> diagnostics;
+  int warmup_holds = 0, warmup_resumes = 0;
   {
     hqp::test::ChildProcess solver(hqp::test::with_log(
         {HQP_SOLVER_EXE, "--stack", HQP_SOLVER_TEST_STACK, "--domain", std::to_string(opts.domain_id),
@@ -125,6 +127,26 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
       if (seq >= 11 && seq <= 13) b.lb()[1] = 20.0;
       return b;
     };
+    // Warm-up, state 0: the waits above see the test's writers match the solver's readers,
+    // and the solver's readers may match the test's writers later (discovery is two-sided).
+    // A state that arrives before its blocks can is answered by a hold (ctest -j2, once in
+    // six runs: "block 'guard' unusable (no block received yet)" at state 1). The sequence
+    // starts once state 0 with its blocks is answered by a tracking command; the log's lines
+    // up to then are not counted below.
+    auto tracks_state0 = [](const auto& v) {
+      return std::any_of(v.begin(), v.end(), [](const auto& c) { return c.state_seq() == 0 && c.mode() == hqp::msg::kTrack; });
+    };
+    bool warm = false;
+    for (int attempt = 0; attempt < 10 && !warm; ++attempt) {
+      blocks.write(block("guard", 0, n));
+      blocks.write(block("probe", 0, n));
+      states.write(robot.state(0));
+      warm = commands.wait(tracks_state0, 1s);
+    }
+    ASSERT_TRUE(warm) << "no tracking command for state 0; log " << log;
+    warmup_holds = hqp::test::count_lines_with(log, "command: hold");
+    warmup_resumes = hqp::test::count_lines_with(log, "command: tracking again");
+
     const std::uint64_t last = 24;  // guard withheld for states 18-20
     for (std::uint64_t seq = 1; seq <= last; ++seq) {
       // Best effort: a sample sent before the solver's reader has matched this writer (the
@@ -145,8 +167,9 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
     const auto diags = diagnostics.samples();
     std::set<std::uint64_t> answered;
     for (const auto& c : cmds) answered.insert(c.state_seq());
-    EXPECT_EQ(answered.size(), last) << "a command for every state, none for others";
-    EXPECT_LE(cmds.size(), last + 4) << "a state is answered once (resent ones aside)";
+    EXPECT_EQ(answered.size(), last + 1) << "a command for every state (0: the warm-up), none for others";
+    const auto sequence_commands = std::count_if(cmds.begin(), cmds.end(), [](const auto& c) { return c.state_seq() > 0; });
+    EXPECT_LE(sequence_commands, static_cast<long>(last) + 4) << "a state is answered once (resent ones aside)";
     for (std::uint64_t seq = 1; seq <= last; ++seq) {
       const auto c = find_seq(cmds, seq);
       const auto d = find_seq(diags, seq);
@@ -184,8 +207,8 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
   EXPECT_EQ(hqp::test::count_lines_with(log, "block 'probe' rejected: non-finite J"), 1) << hqp::test::read_text(log);
   EXPECT_EQ(hqp::test::count_lines_with(log, "block 'probe' rejected: wrong column count"), 1);
   EXPECT_EQ(hqp::test::count_lines_with(log, "block 'probe' rejected: lb > ub"), 1);
-  EXPECT_EQ(hqp::test::count_lines_with(log, "command: hold"), 1);
-  EXPECT_EQ(hqp::test::count_lines_with(log, "command: tracking again"), 1);
+  EXPECT_EQ(hqp::test::count_lines_with(log, "command: hold") - warmup_holds, 1);
+  EXPECT_EQ(hqp::test::count_lines_with(log, "command: tracking again") - warmup_resumes, 1);
   hqp::test::clean_shm();
 }
 
