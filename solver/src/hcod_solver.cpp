@@ -90,7 +90,7 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
     // time-warm step (callgrind, the whole solve).
     double* __restrict norm2 = ws.prep_norm2.data();
     double* __restrict count = ws.prep_count.data();
-    int* nnz = ws.prep_nnz.data();
+    int* dense_rows = ws.prep_dense_rows.data();
     for (int i = 0; i < m; ++i) norm2[i] = 0.0, count[i] = 0.0;
     {
       // The squares are added in column order, as one column at a time would.
@@ -117,7 +117,7 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
       }
     }
     int next_var = 0;  // bounds usually come in variable order: try the next variable first
-    int dense = 0;     // rows to copy, listed in prep_nnz's first entries (their row index)
+    int dense = 0;     // rows to copy, their indices in dense_rows[0, dense)
     for (int i = 0; i < m; ++i) {
       detail::RowInfo& r = rows[i];
       all_finite = all_finite && std::isfinite(norm2[i]);
@@ -129,7 +129,7 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
         r.bound_coef = L.A(i, j);
         next_var = j + 1;
       } else {
-        nnz[dense++] = i;
+        dense_rows[dense++] = i;
       }
     }
     // Row-major copy of the other rows, the source read along its columns, 8
@@ -146,14 +146,14 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
       for (; j + 8 <= ws.n; j += 8) {
         const double* cols = L.A.data() + static_cast<Eigen::Index>(j) * ls;
         for (int c = 0; c < dense; ++c) {
-          const int i = nnz[c];
+          const int i = dense_rows[c];
           double* d = dst + i * ld + j;
           for (int q = 0; q < 8; ++q) d[q] = cols[q * ls + i];
         }
       }
       for (; j < ws.n; ++j) {
         const double* col = L.A.data() + static_cast<Eigen::Index>(j) * ls;
-        for (int c = 0; c < dense; ++c) dst[nnz[c] * ld + j] = col[nnz[c]];
+        for (int c = 0; c < dense; ++c) dst[dense_rows[c] * ld + j] = col[dense_rows[c]];
       }
     }
     detectScaledIdentity(ws, k, L);

@@ -151,7 +151,7 @@ bool Workspace::resize(const Problem& p) {
     eq_rn.setZero(cap_max_level + kEqLanes);
     prep_norm2.setZero(cap_max_level + 1);
     prep_count.setZero(cap_max_level + 1);
-    prep_nnz.assign(cap_max_level + 1, 0);
+    prep_dense_rows.assign(cap_max_level + 1, 0);
     eq_S.setZero(cap_total, eq_ld);
     eq_b.setZero(cap_total + kEqLanes);
     eq_f.setZero(cap_total + kEqLanes);

@@ -88,7 +88,7 @@ class Workspace {
   /// the indices of the rows to copy.
   Eigen::VectorXd prep_norm2;
   Eigen::VectorXd prep_count;
-  std::vector<int> prep_nnz;
+  std::vector<int> prep_dense_rows;
 
   /// Per level: c when the level is c I u = t (all variables, equalities), else 0;
   /// and t in variable order.
