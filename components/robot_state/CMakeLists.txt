@@ -9,6 +9,7 @@ add_executable(robot_state
   robot_state_config.cpp
   command_check.cpp
   command_input.cpp
+  command_policy.cpp
   control_loop.cpp
   sim_robot.cpp
   timed_loop.cpp)

@@ -10,20 +10,28 @@
 namespace hqp::components {
 namespace {
 
-// What drives the robot; the loop logs each change (never each cycle).
-enum class Drive { kWaiting, kTracking, kHold, kRest };
-
-void log_change(Drive from, Drive to, const AcceptedCommand& cmd, double timeout_ms, uint64_t seq) {
+void log_change(Drive from, Drive to, const AcceptedCommand& cmd, const RobotStateConfig& cfg, uint64_t seq) {
   switch (to) {
     case Drive::kTracking:
-      log::info(from == Drive::kRest ? "commands resumed" : "tracking commands", " (command seq ",
-                cmd.seq, ", state seq ", seq, ")");
+      log::info(from == Drive::kRest || from == Drive::kStale ? "commands resumed" : "tracking commands",
+                " (command seq ", cmd.seq, ", state seq ", seq, ")");
+      break;
+    case Drive::kStale:
+      if (cmd.state_seq >= seq) {
+        log::warn("command seq ", cmd.seq, " answers state ", cmd.state_seq,
+                  ", which this robot_state has not published (another run's): robot brought to rest "
+                  "(zero velocity) at state seq ", seq);
+      } else {
+        log::warn("command seq ", cmd.seq, " answers state ", cmd.state_seq, ", ", seq - cmd.state_seq,
+                  " states old, beyond the command age limit of ", cfg.command_max_age_ms,
+                  " ms: robot brought to rest (zero velocity) at state seq ", seq);
+      }
       break;
     case Drive::kHold:
       log::info("hold command (seq ", cmd.seq, "): zero velocity");
       break;
     case Drive::kRest:
-      log::warn("no command for ", timeout_ms, " ms (last seq ", cmd.seq,
+      log::warn("no command for ", cfg.command_timeout_ms, " ms (last seq ", cmd.seq,
                 "): robot brought to rest (zero velocity) at state seq ", seq);
       break;
     case Drive::kWaiting:
@@ -45,7 +53,9 @@ LoopStats run_control_loop(const RobotStateConfig& cfg, const StateLayout& layou
                            dds::Writer<msg::RobotState>& state_writer,
                            dds::Writer<msg::JointState>* joint_states_writer) {
   const auto period_ns = static_cast<int64_t>(std::llround(1e9 / cfg.rate_hz));
-  const auto timeout_ns = static_cast<int64_t>(std::llround(cfg.command_timeout_ms * 1e6));
+  CommandLimits limits;
+  limits.timeout_ns = static_cast<int64_t>(std::llround(cfg.command_timeout_ms * 1e6));
+  limits.max_age_states = periods_in(cfg.command_max_age_ms, cfg.rate_hz);
   const int64_t stop_ns = cfg.duration_s > 0 ? monotonic_ns() + static_cast<int64_t>(cfg.duration_s * 1e9) : 0;
 
   // Every buffer sized once: the loop does not allocate.
@@ -62,25 +72,24 @@ LoopStats run_control_loop(const RobotStateConfig& cfg, const StateLayout& layou
   uint64_t seq = 0;
   bool logged_miss = false;
   TimedLoop loop(period_ns);
-  log::info("loop at ", cfg.rate_hz, " Hz, command timeout ", cfg.command_timeout_ms,
-            " ms; waiting for commands (at rest)");
+  log::info("loop at ", cfg.rate_hz, " Hz, command timeout ", cfg.command_timeout_ms, " ms, command age limit ",
+            cfg.command_max_age_ms, " ms (", limits.max_age_states, " states); waiting for commands (at rest)");
   while (!shutdown_requested() && (stop_ns == 0 || monotonic_ns() < stop_ns)) {
-    const bool have = commands.latest(cmd);
-    Drive next = drive;
-    if (have && monotonic_ns() - cmd.received_ns <= timeout_ns) {
-      next = cmd.hold ? Drive::kHold : Drive::kTracking;
-    } else if (have) {
-      next = Drive::kRest;
-    }
-    ++seq;
+    CommandFacts facts;
+    facts.have = commands.latest(cmd);
+    facts.hold = cmd.hold;
+    facts.since_received_ns = monotonic_ns() - cmd.received_ns;
+    facts.state_seq = cmd.state_seq;
+    ++seq;  // the state this cycle produces
+    const Drive next = choose_drive(drive, facts, seq, limits);
     if (next != drive) {
       if (next == Drive::kRest) ++stats.rest_events;
-      log_change(drive, next, cmd, cfg.command_timeout_ms, seq);  // rare: a change, not a cycle
+      if (next == Drive::kStale) ++stats.stale_events;
+      log_change(drive, next, cmd, cfg, seq);  // rare: a change, not a cycle
       drive = next;
     }
     if (drive == Drive::kTracking) {
-      const uint64_t age = seq > cmd.state_seq ? seq - cmd.state_seq : 0;
-      ++stats.command_age[std::min<uint64_t>(age, stats.command_age.size() - 1)];
+      ++stats.command_age[std::min<uint64_t>(command_age(seq, cmd.state_seq), stats.command_age.size() - 1)];
     }
     robot.write(drive == Drive::kTracking ? cmd.v : zero);
     if (!robot.read(state)) {

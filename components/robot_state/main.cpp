@@ -2,6 +2,7 @@
 // velocity at a fixed rate; see docs/components.md (flags, config, relay mode for a real robot).
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli_args.hpp"
 #include "hqp_dds/realtime.hpp"
@@ -28,6 +29,8 @@ const char* kUsage =
     "  --free-flyer | --fixed-base  floating base (6 velocity variables first) or not\n"
     "  --rate HZ                  loop rate (default 1000)\n"
     "  --command-timeout-ms MS    bring the robot to rest after MS without command (default 20)\n"
+    "  --command-max-age-ms MS    apply a command only while the state it answers is at most MS old\n"
+    "                             (default 20; keep it <= the joint-limit task's dt)\n"
     "  --joint-states-decimation N  publish the sensor_msgs JointState mirror every N cycles (0: off)\n"
     "  --deadline-ms MS, --lease-ms MS  stream QoS of the state (default 20, 50)\n"
     "  --duration S               stop after S seconds (default: until SIGINT/SIGTERM)\n"
@@ -43,6 +46,7 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
   if (args.flag("--fixed-base")) cfg.free_flyer = false;
   cfg.rate_hz = args.number("--rate", cfg.rate_hz);
   cfg.command_timeout_ms = args.number("--command-timeout-ms", cfg.command_timeout_ms);
+  cfg.command_max_age_ms = args.number("--command-max-age-ms", cfg.command_max_age_ms);
   cfg.joint_states_decimation =
       static_cast<int>(args.number("--joint-states-decimation", cfg.joint_states_decimation));
   cfg.deadline_ms = args.number("--deadline-ms", cfg.deadline_ms);
@@ -52,6 +56,13 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
   if (cfg.urdf.empty()) throw std::invalid_argument("no URDF (--urdf or \"urdf\" in --config)");
   if (!(cfg.rate_hz > 0)) throw std::invalid_argument("--rate must be > 0");
   if (!(cfg.command_timeout_ms > 0)) throw std::invalid_argument("--command-timeout-ms must be > 0");
+  // At least one period: a command always answers a state at least one period old.
+  if (!(cfg.command_max_age_ms * 1e-3 * cfg.rate_hz >= 1.0 - 1e-9)) {
+    std::ostringstream why;
+    why << "--command-max-age-ms must be at least one period of the loop (" << 1e3 / cfg.rate_hz << " ms at --rate "
+        << cfg.rate_hz << "), got " << cfg.command_max_age_ms;
+    throw std::invalid_argument(why.str());
+  }
   if (cfg.joint_states_decimation < 0) throw std::invalid_argument("--joint-states-decimation must be >= 0");
   if (!cfg.initial_posture.empty() && cfg.srdf.empty()) {
     throw std::invalid_argument("--posture needs an SRDF (--srdf)");
@@ -130,7 +141,8 @@ int run(int argc, char** argv) {
         run_control_loop(cfg, layout, robot, commands, state_writer, joint_states.get());
     command_reader.get()->set_listener(nullptr);
     log::info("stopped after ", stats.cycles, " cycles: ", stats.missed, " missed cycle(s), ",
-              stats.rest_events, " rest event(s), commands accepted ", commands.accepted(),
+              stats.rest_events, " rest event(s), ", stats.stale_events,
+              " stale-command event(s), commands accepted ", commands.accepted(),
               ", refused ", commands.rejected());
     uint64_t tracked = 0;
     for (uint64_t c : stats.command_age) tracked += c;

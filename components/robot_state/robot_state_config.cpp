@@ -26,7 +26,7 @@ void load_robot_state_config(const std::string& path, RobotStateConfig& cfg) {
   // An unknown key is a typo: refuse it rather than run with a default the user did not want.
   static const std::set<std::string> known = {
       "mode", "urdf", "srdf", "initial_posture", "free_flyer", "rate_hz", "command_timeout_ms",
-      "joint_states_decimation", "deadline_ms", "lease_ms", "duration_s", "comment"};
+      "command_max_age_ms", "joint_states_decimation", "deadline_ms", "lease_ms", "duration_s", "comment"};
   for (const auto& [key, value] : j.items()) {
     if (known.count(key) == 0) throw std::runtime_error(path + ": unknown key '" + key + "'");
   }
@@ -38,6 +38,7 @@ void load_robot_state_config(const std::string& path, RobotStateConfig& cfg) {
     cfg.free_flyer = j.value("free_flyer", cfg.free_flyer);
     cfg.rate_hz = j.value("rate_hz", cfg.rate_hz);
     cfg.command_timeout_ms = j.value("command_timeout_ms", cfg.command_timeout_ms);
+    cfg.command_max_age_ms = j.value("command_max_age_ms", cfg.command_max_age_ms);
     cfg.joint_states_decimation = j.value("joint_states_decimation", cfg.joint_states_decimation);
     cfg.deadline_ms = j.value("deadline_ms", cfg.deadline_ms);
     cfg.lease_ms = j.value("lease_ms", cfg.lease_ms);

@@ -14,6 +14,7 @@ struct RobotStateConfig {
   bool free_flyer = false;
   double rate_hz = 1000.0;
   double command_timeout_ms = 20.0; // no command for this long: brought to rest
+  double command_max_age_ms = 20.0; // a command answering an older state: not applied (command_policy.hpp)
   int joint_states_decimation = 0;  // publish the sensor_msgs mirror every N cycles; 0 = off
   double deadline_ms = 20.0;        // stream QoS of the state writer (docs/dds.md)
   double lease_ms = 50.0;

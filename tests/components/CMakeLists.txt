@@ -56,6 +56,13 @@ if(TARGET robot_state AND TARGET collision)
   add_dependencies(test_robot_state robot_state)
   add_test(NAME component_robot_state COMMAND test_robot_state)
 
+  # robot_state's rule for the applied velocity (timeout, age of the answered state), no DDS.
+  add_executable(test_command_policy test_command_policy.cpp ${CMAKE_SOURCE_DIR}/components/robot_state/command_policy.cpp)
+  target_include_directories(test_command_policy PRIVATE ${CMAKE_SOURCE_DIR}/components/robot_state)
+  target_link_libraries(test_command_policy PRIVATE GTest::gtest_main)
+  add_test(NAME component_robot_state_command_policy COMMAND test_command_policy)
+  set_tests_properties(component_robot_state_command_policy PROPERTIES LABELS "components")
+
   add_executable(test_collision_component test_collision.cpp)
   target_link_libraries(test_collision_component PRIVATE hqp_component_test_support hqp_robot_state_layout
                         hqp_collision_block GTest::gtest_main)

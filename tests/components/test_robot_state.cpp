@@ -317,11 +317,100 @@ TEST(RobotState, RefusesBadCommandsWithOneLoggedReasonEach) {
   f.stop_cleanly();
 }
 
+// The newest received state's seq (0 before any), read under the collector's lock.
+uint64_t latest_seq(hqp::test::Collector<RobotState>& c) {
+  uint64_t seq = 0;
+  c.wait([&](const States& s) {
+    seq = s.empty() ? 0 : s.back().seq();
+    return true;
+  }, 0ms);
+  return seq;
+}
+
+// A command is applied only while the state it answers is young enough (--command-max-age-ms,
+// counted from that state, not from the command's arrival), and never when it answers a state
+// this robot_state has not published (another run's). The commands here arrive at 200 Hz, so
+// none is refused by the timeout.
+TEST(RobotState, RefusesCommandsAnsweringTooOldAState) {
+  const auto model = hqp::geometry::loadModel(kPanda, {false});
+  const hqp::components::StateLayout layout(model);
+  // 200 states at 1 kHz: the fresh commands below answer a state a few ms old, with room for a
+  // loaded machine; the stale ones answer state 1, more than 600 states old.
+  Fixture f(94, kPanda, false, {"--rate", "1000", "--command-max-age-ms", "200", "--command-timeout-ms", "500"});
+  f.connect();
+  ASSERT_TRUE(f.collector.wait([](const States& s) { return !s.empty() && s.back().seq() > 600; }, 10s));
+  JointVelocityCommand cmd = track_command(layout.joint_names().size(), 0.1);
+
+  // Answering state 1, arriving every 5 ms: not applied, said once.
+  const size_t before_stale = f.collector.size();
+  cmd.state_seq(1);
+  const std::string stale_line = "states old, beyond the command age limit of 200 ms";
+  ASSERT_TRUE(publish_until_logged(f, cmd, stale_line, 10s)) << hqp::test::read_text(f.log);
+  const uint64_t stale_logged_at = latest_seq(f.collector);
+  // Keep sending it while 200 more states come.
+  {
+    uint64_t seq = 3000;
+    auto next = Clock::now();
+    const auto end = next + 10s;
+    while (latest_seq(f.collector) < stale_logged_at + 200 && Clock::now() < end) {
+      cmd.seq(++seq);
+      f.commands->write(cmd);
+      next += 5ms;
+      std::this_thread::sleep_until(next);  // the publishing clock
+    }
+  }
+  const uint64_t stale_until = latest_seq(f.collector);
+  ASSERT_GE(stale_until, stale_logged_at + 200);
+  EXPECT_TRUE(f.collector.wait([&](const States& s) {
+    for (size_t i = before_stale; i < s.size(); ++i) {
+      if (!at_rest(s[i])) return false;
+    }
+    return true;
+  }, 0ms)) << "a command answering a state beyond the age limit moved the robot";
+  EXPECT_EQ(hqp::test::count_lines_with(f.log, stale_line), 1) << hqp::test::read_text(f.log);
+
+  // Answering the newest state the test has: applied, and said so.
+  {
+    uint64_t seq = 5000;
+    auto next = Clock::now();
+    const auto end = next + 10s;
+    bool moved = false;
+    while (!moved && Clock::now() < end) {
+      cmd.seq(++seq);
+      cmd.state_seq(latest_seq(f.collector));
+      f.commands->write(cmd);
+      moved = f.collector.wait([&](const States& s) { return s.back().seq() > stale_until && velocity_is(s.back(), cmd); }, 0ms);
+      next += 5ms;
+      std::this_thread::sleep_until(next);
+    }
+    ASSERT_TRUE(moved) << hqp::test::read_text(f.log);
+  }
+  EXPECT_EQ(hqp::test::count_lines_with(f.log, "commands resumed"), 1) << hqp::test::read_text(f.log);
+
+  // Answering a state far ahead of this run's (a previous run's command): not applied.
+  cmd.state_seq(latest_seq(f.collector) + 1000000);
+  ASSERT_TRUE(publish_until_logged(f, cmd, "which this robot_state has not published", 10s))
+      << hqp::test::read_text(f.log);
+  ASSERT_TRUE(f.collector.wait([&](const States& s) { return at_rest(s.back()); }, 5s));
+  f.stop_cleanly();
+  EXPECT_EQ(hqp::test::count_lines_with(f.log, ", 2 stale-command event(s)"), 1) << hqp::test::read_text(f.log);
+}
+
 TEST(RobotState, BadArgumentsExitNonZero) {
   hqp::test::ChildProcess no_urdf({HQP_ROBOT_STATE_EXE, "--rate", "1000"});
   auto status = no_urdf.wait(10s);
   ASSERT_TRUE(status.has_value());
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
+  // An age limit below one period would refuse every command (each answers a state at least
+  // one period old): refused with the flag named.
+  const std::string dir = hqp::test::make_temp_dir("robot_state_args");
+  hqp::test::ChildProcess short_age(
+      hqp::test::with_log({HQP_ROBOT_STATE_EXE, "--urdf", kPanda, "--command-max-age-ms", "0.5"}, dir + "/log"));
+  status = short_age.wait(10s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
+  EXPECT_EQ(hqp::test::count_lines_with(dir + "/log", "--command-max-age-ms must be at least one period"), 1)
+      << hqp::test::read_text(dir + "/log");
   hqp::test::ChildProcess missing({HQP_ROBOT_STATE_EXE, "--urdf", "/nonexistent.urdf", "--domain", "86"});
   status = missing.wait(10s);
   ASSERT_TRUE(status.has_value());
