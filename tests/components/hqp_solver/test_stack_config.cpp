@@ -100,6 +100,12 @@ TEST(StackConfig, SolverOptionsAndTyposInTheFileObjects) {
             std::string::npos);
   EXPECT_NE(errorOf([&] { talosConfig(levels, R"("timing": {"block_deadline": 20},)"); })
                 .find("field 'timing.block_deadline'"), std::string::npos);
+  // An object's place holding something else is refused by name (it once escaped as a JSON
+  // library exception: "cannot use key() for non-object iterators", found by fuzzing --check).
+  EXPECT_NE(errorOf([&] { talosConfig(levels, R"("solver": 5,)"); })
+                .find("field 'solver': expected an object, got 5"), std::string::npos);
+  EXPECT_NE(errorOf([&] { talosConfig(levels, R"("timing": [1],)"); })
+                .find("field 'timing': expected an object, got [1]"), std::string::npos);
   EXPECT_NE(errorOf([&] { talosConfig(levels, R"("control_periode": 0.002,)"); })
                 .find("field 'control_periode': not a field of the stack file's top level"),
             std::string::npos);

@@ -69,6 +69,8 @@ double number(const json& obj, const char* key, double fallback, const Where& at
 /// A key of `obj` not in `keys` is refused (a typo must not pass silently); `object` prefixes
 /// the field in the message ("solver.compute_multiplier").
 void onlyKeys(const json& obj, const std::string& object, std::initializer_list<const char*> keys, const Where& at) {
+  // Not an object ("solver": 5): its "keys" would be read from a number's iterator.
+  if (!obj.is_object()) at.fail(object, "expected an object, got " + obj.dump());
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     bool known = it.key() == "comment";
     for (const char* k : keys) known = known || it.key() == k;
