@@ -27,7 +27,7 @@ const char* kUsage =
     "  --srdf FILE                SRDF with group_state postures\n"
     "  --posture NAME             initial posture (SRDF group_state), default: neutral\n"
     "  --free-flyer | --fixed-base  floating base (6 velocity variables first) or not\n"
-    "  --rate HZ                  loop rate (default 1000)\n"
+    "  --rate HZ                  loop rate (default 1000, at most 100000)\n"
     "  --command-timeout-ms MS    bring the robot to rest after MS without command (default 20)\n"
     "  --command-max-age-ms MS    apply a command only while the state it answers is at most MS old\n"
     "                             (default 20; keep it <= the joint-limit task's dt)\n"
@@ -54,7 +54,12 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
   cfg.duration_s = args.number("--duration", cfg.duration_s);
   if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
   if (cfg.urdf.empty()) throw std::invalid_argument("no URDF (--urdf or \"urdf\" in --config)");
-  if (!(cfg.rate_hz > 0)) throw std::invalid_argument("--rate must be > 0");
+  // Up to 100 kHz (a 10 us period): beyond, the period in ns rounds towards 0 (1e308 Hz: 0 ns).
+  if (!(cfg.rate_hz > 0 && cfg.rate_hz <= 1e5)) {
+    std::ostringstream why;
+    why << "--rate (rate_hz) must be in (0, 100000] Hz, got " << cfg.rate_hz;
+    throw std::invalid_argument(why.str());
+  }
   if (!(cfg.command_timeout_ms > 0)) throw std::invalid_argument("--command-timeout-ms must be > 0");
   // At least one period: a command always answers a state at least one period old.
   if (!(cfg.command_max_age_ms * 1e-3 * cfg.rate_hz >= 1.0 - 1e-9)) {

@@ -411,6 +411,15 @@ TEST(RobotState, BadArgumentsExitNonZero) {
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
   EXPECT_EQ(hqp::test::count_lines_with(dir + "/log", "--command-max-age-ms must be at least one period"), 1)
       << hqp::test::read_text(dir + "/log");
+  // A rate whose period rounds to 0 ns (found by fuzzing the config: rate_hz 1e308 stopped the
+  // loop with "loop period must be > 0", exit 1, the key unnamed).
+  hqp::test::ChildProcess huge_rate(
+      hqp::test::with_log({HQP_ROBOT_STATE_EXE, "--urdf", kPanda, "--rate", "1e308"}, dir + "/log_rate"));
+  status = huge_rate.wait(10s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
+  EXPECT_EQ(hqp::test::count_lines_with(dir + "/log_rate", "--rate (rate_hz) must be in (0, 100000] Hz, got 1e+308"), 1)
+      << hqp::test::read_text(dir + "/log_rate");
   hqp::test::ChildProcess missing({HQP_ROBOT_STATE_EXE, "--urdf", "/nonexistent.urdf", "--domain", "86"});
   status = missing.wait(10s);
   ASSERT_TRUE(status.has_value());
