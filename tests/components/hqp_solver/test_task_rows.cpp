@@ -2,6 +2,7 @@
 // layout: moving joint limits or an external block between levels is a config change only.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "hqp_controller/controller.hpp"
@@ -108,6 +109,58 @@ TEST(TaskRows, OrientationRowsStayExactFarFromTheTarget) {
   const Eigen::VectorXd em = c.task("w")->error();
   EXPECT_GT(e0.norm(), 1.5);
   EXPECT_LT(((ep - em) / (2 * h) - A * v).norm(), 1e-5 * (1 + (A * v).norm()));
+}
+
+// A target with a NaN or an infinity in a field its kind uses is refused with the task, field
+// and entry named, and the task keeps its previous target: the rows assembled after it are the
+// rows before it (finite), not a problem the solver would refuse at every cycle.
+TEST(TaskTargets, NonFiniteTargetsAreRefusedAndThePreviousTargetKept) {
+  Controller c(talosConfig(kTaskLevels));
+  c.setConfiguration(perturbed(c, 11));
+  const hqp::Problem before = c.assemble({});
+  using hqp::controller::TargetUpdate;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  auto refusal = [&](const std::string& task, const TargetUpdate& t) -> std::string {
+    try {
+      c.setTarget(task, t);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  TargetUpdate p;
+  p.kind = TargetUpdate::kPosition;
+  p.position = Eigen::Vector3d(0.3, nan, 0.9);
+  EXPECT_EQ(refusal("hand", p), "task 'hand': target position entry 1 is nan (not finite); the previous target is kept");
+  TargetUpdate o;
+  o.kind = TargetUpdate::kOrientation;
+  o.orientation = Eigen::Quaterniond(inf, 0, 0, 0);  // w: coeffs() order x, y, z, w
+  EXPECT_EQ(refusal("wrist", o),
+            "task 'wrist': target orientation (quaternion x, y, z, w) entry 3 is inf (not finite); the previous target is kept");
+  TargetUpdate pose;
+  pose.kind = TargetUpdate::kPose;
+  pose.position = Eigen::Vector3d(-inf, 0, 0);
+  EXPECT_NE(refusal("foot", pose).find("target position entry 0 is -inf"), std::string::npos);
+  TargetUpdate v;
+  v.kind = TargetUpdate::kValues;
+  v.values = {0.1, nan};
+  EXPECT_NE(refusal("posture", v).find("task 'posture': target values entry 1 is nan"), std::string::npos);
+  v.values = {0.05, 0.0, nan};
+  EXPECT_NE(refusal("com", v).find("task 'com': target values entry 2"), std::string::npos);
+  // A position target's orientation is not read: a NaN there does not refuse it.
+  TargetUpdate p_ok;
+  p_ok.kind = TargetUpdate::kPosition;
+  p_ok.position = Eigen::Vector3d(0.3, -0.35, 0.95);  // the file's target: the same rows
+  p_ok.orientation.coeffs().setConstant(nan);
+  EXPECT_EQ(refusal("hand", p_ok), "");
+
+  const hqp::Problem after = c.assemble({});
+  ASSERT_EQ(after.levels.size(), before.levels.size());
+  for (size_t k = 0; k < after.levels.size(); ++k) {
+    EXPECT_TRUE(after.levels[k].lb.allFinite() && after.levels[k].ub.allFinite()) << "level " << k;
+    EXPECT_EQ(after.levels[k].lb, before.levels[k].lb) << "level " << k;
+    EXPECT_EQ(after.levels[k].A, before.levels[k].A) << "level " << k;
+  }
 }
 
 TEST(TaskRows, JointLimitRowsAreSimpleBoundsOfTheGeometryFormula) {

@@ -1,7 +1,9 @@
 #include "hqp_controller/controller.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <new>
+#include <sstream>
 #include <stdexcept>
 
 #include "hqp/geometry/kinematics.hpp"
@@ -209,9 +211,32 @@ int Controller::levelOfTask(const std::string& name) const {
   return -1;
 }
 
+namespace {
+
+// A target with a NaN or an infinity is refused before it reaches the task: taken, it would
+// make the task's rows non-finite at every cycle, and the solver would refuse the whole
+// problem (a hold) until another target came; refused, the task keeps its previous target.
+void requireFinite(const std::string& task, const char* what, const double* v, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (std::isfinite(v[i])) continue;
+    std::ostringstream os;
+    os << "task '" << task << "': target " << what << " entry " << i << " is " << v[i]
+       << " (not finite); the previous target is kept";
+    throw std::invalid_argument(os.str());
+  }
+}
+
+}  // namespace
+
 void Controller::setTarget(const std::string& name, const TargetUpdate& target) {
   Task* t = task(name);
   if (t == nullptr) throw std::invalid_argument("no built-in task '" + name + "' in the stack");
+  // Only the fields the kind uses: a position target's unused orientation is not read.
+  if (target.kind == TargetUpdate::kPosition || target.kind == TargetUpdate::kPose)
+    requireFinite(name, "position", target.position.data(), 3);
+  if (target.kind == TargetUpdate::kOrientation || target.kind == TargetUpdate::kPose)
+    requireFinite(name, "orientation (quaternion x, y, z, w)", target.orientation.coeffs().data(), 4);
+  if (target.kind == TargetUpdate::kValues) requireFinite(name, "values", target.values.data(), target.values.size());
   t->setTarget(target);
 }
 
