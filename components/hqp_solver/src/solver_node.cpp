@@ -133,6 +133,7 @@ void SolverNode::cycle(const msg::RobotState& state, double received, double sta
     configurationFromWire(controller_, state, q_);
   } catch (const std::exception& e) {
     logOnce(std::string("state\n") + e.what(), std::string("state ignored: ") + e.what());
+    answerWithHold(state, std::string("state ignored: ") + e.what(), received);
     return;
   }
   if (cfg.timing.mode == controller::TimingMode::kSynchronous) waitForBlocks(state.seq());
@@ -170,6 +171,32 @@ void SolverNode::cycle(const msg::RobotState& state, double received, double sta
   timing_.add(CycleTiming::kCpu, CycleTiming::threadCpuUs() - cpu_start);
   for (const controller::ExternalBlock* b : blocks_.input.slots)
     if (b != nullptr) timing_.add(CycleTiming::kBlockLag, static_cast<double>(state.seq()) - static_cast<double>(b->state_seq));
+}
+
+void SolverNode::answerWithHold(const msg::RobotState& state, const std::string& why, double received) {
+  // A state the controller cannot use (a NaN, no pose, another robot's joints) is answered by a
+  // hold: robot_state stops now instead of applying the last command until its timeout, and
+  // the diagnostics of that state say why (no problem was built: zero rows, no solve).
+  if (!holding_) {
+    holding_ = true;
+    log::warn("command: hold (", why, ")");
+  }
+  command_.seq(++command_seq_);
+  fillCommand(controller_, nullptr, state.seq(), command_);
+  command_writer_.write(command_);
+  diagnostics_.header().stamp(dds::now_stamp());
+  diagnostics_.seq(++cycle_seq_);
+  diagnostics_.state_seq(state.seq());
+  diagnostics_.status(static_cast<int32_t>(Status::InvalidInput));
+  diagnostics_.status_text(why + "; hold");
+  diagnostics_.solve_time(0.0);
+  diagnostics_.iterations(0);
+  for (auto& rows : diagnostics_.level_rows()) rows = 0;
+  for (auto& norm : diagnostics_.level_slack_norms()) norm = 0.0;
+  diagnostics_.active_set_size(0);
+  diagnostics_.rejected_blocks().clear();
+  diagnostics_.cycle_time(now() - received);
+  diagnostics_writer_.write(diagnostics_);
 }
 
 void SolverNode::publishDiagnostics(const msg::RobotState& state, const controller::BlockTracker::Cycle& blocks,

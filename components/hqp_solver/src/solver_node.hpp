@@ -40,6 +40,8 @@ class SolverNode {
   void drainTargets();
   void cycle(const msg::RobotState& state, double received, double state_age_us);
   void waitForBlocks(std::uint64_t state_seq);
+  // Answers a state the controller refused with a hold command and diagnostics naming why.
+  void answerWithHold(const msg::RobotState& state, const std::string& why, double received);
   void publishDiagnostics(const msg::RobotState& state, const controller::BlockTracker::Cycle& blocks,
                           const Result* result, const std::string& status_text, double received);
   void logOnce(const std::string& key, const std::string& line);

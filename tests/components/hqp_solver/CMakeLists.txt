@@ -19,7 +19,7 @@ set_tests_properties(hqp_controller_core PROPERTIES LABELS "components" TIMEOUT 
 
 if(TARGET hqp_solver_node)
   add_executable(test_hqp_solver_process test_solver_process.cpp ../component_support.cpp)
-  target_link_libraries(test_hqp_solver_process PRIVATE hqp_dds_common hqp_geometry hqp_dds_test_support GTest::gtest_main)
+  target_link_libraries(test_hqp_solver_process PRIVATE hqp_dds_common hqp_geometry hqp_solver hqp_dds_test_support GTest::gtest_main)
   target_include_directories(test_hqp_solver_process PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_definitions(test_hqp_solver_process PRIVATE
     HQP_SOLVER_EXE="$<TARGET_FILE:hqp_solver_node>"

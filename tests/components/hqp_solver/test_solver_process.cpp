@@ -1,8 +1,9 @@
 // The hqp_solver process against a fake robot (this test): the test publishes RobotState
 // samples of TALOS, integrates the commands it gets back, and checks that every command answers
 // its state (state_seq), that corrupted blocks (NaN, wrong column count, lb > ub) are rejected,
-// logged once and reported in the diagnostics while commands keep flowing, and that a missing
-// required block gives hold commands until it is back.
+// logged once and reported in the diagnostics while commands keep flowing, that a missing
+// required block gives hold commands until it is back, and that a state with a NaN joint
+// position is answered by a hold whose diagnostics name the joint.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "child_process.hpp"
 #include "component_support.hpp"
 #include "hqp/geometry/kinematics.hpp"
+#include "hqp/result.hpp"
 #include "hqp/geometry/srdf.hpp"
 #include "hqp_dds/endpoints.hpp"
 #include "hqp_dds/qos.hpp"
@@ -147,7 +149,7 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
     warmup_holds = hqp::test::count_lines_with(log, "command: hold");
     warmup_resumes = hqp::test::count_lines_with(log, "command: tracking again");
 
-    const std::uint64_t last = 24;  // guard withheld for states 18-20
+    const std::uint64_t last = 28;  // guard withheld for states 18-20, a NaN joint in states 25-27
     for (std::uint64_t seq = 1; seq <= last; ++seq) {
       // Best effort: a sample sent before the solver's reader has matched this writer (the
       // writer side matches first) or dropped on the way is sent again after a 1 s wait.
@@ -155,7 +157,9 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
       for (int attempt = 0; attempt < 5 && !answered; ++attempt) {
         if (seq < 18 || seq > 20) blocks.write(block("guard", seq, n));
         blocks.write(probe(seq));
-        states.write(robot.state(seq));
+        hqp::msg::RobotState s = robot.state(seq);
+        if (seq >= 25 && seq <= 27) s.position()[3] = std::nan("");
+        states.write(s);
         answered = commands.wait([&](const auto& v) { return find_seq(v, seq).has_value(); }, 1s);
       }
       ASSERT_TRUE(answered) << "no command for state " << seq << "; log " << log;
@@ -175,8 +179,17 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
       const auto d = find_seq(diags, seq);
       ASSERT_TRUE(c && d) << seq;
       const bool guard_missing = seq >= 18 && seq <= 20;
-      EXPECT_EQ(c->mode(), guard_missing ? hqp::msg::kHold : hqp::msg::kTrack) << "state " << seq << ": " << d->status_text();
+      const bool nan_state = seq >= 25 && seq <= 27;
+      EXPECT_EQ(c->mode(), guard_missing || nan_state ? hqp::msg::kHold : hqp::msg::kTrack)
+          << "state " << seq << ": " << d->status_text();
       EXPECT_EQ(c->velocity().size(), robot.names.size());
+      if (nan_state) {
+        // Answered by a hold, no problem built; the diagnostics name the entry.
+        EXPECT_EQ(d->status(), static_cast<int32_t>(hqp::Status::InvalidInput)) << d->status_text();
+        EXPECT_EQ(d->status_text(), "state ignored: state joint '" + robot.names[3] + "' position is nan; hold");
+        for (uint32_t rows : d->level_rows()) EXPECT_EQ(rows, 0u) << seq;
+        continue;
+      }
       EXPECT_EQ(d->status(), 0) << d->status_text();
       ASSERT_EQ(d->level_names().size(), 6u);
       EXPECT_EQ(d->level_names()[3], "probe");
@@ -207,8 +220,11 @@ TEST(SolverProcess, AnswersEveryStateAndRejectsBadBlocks) {
   EXPECT_EQ(hqp::test::count_lines_with(log, "block 'probe' rejected: non-finite J"), 1) << hqp::test::read_text(log);
   EXPECT_EQ(hqp::test::count_lines_with(log, "block 'probe' rejected: wrong column count"), 1);
   EXPECT_EQ(hqp::test::count_lines_with(log, "block 'probe' rejected: lb > ub"), 1);
-  EXPECT_EQ(hqp::test::count_lines_with(log, "command: hold") - warmup_holds, 1);
-  EXPECT_EQ(hqp::test::count_lines_with(log, "command: tracking again") - warmup_resumes, 1);
+  EXPECT_EQ(hqp::test::count_lines_with(log, "command: hold") - warmup_holds, 2);
+  EXPECT_EQ(hqp::test::count_lines_with(log, "command: hold (state ignored: state joint"), 1);
+  EXPECT_EQ(hqp::test::count_lines_with(log, "state ignored: state joint '" + robot.names[3] + "' position is nan"), 2)
+      << "once as the reason, once in the hold line";
+  EXPECT_EQ(hqp::test::count_lines_with(log, "command: tracking again") - warmup_resumes, 2);
   hqp::test::clean_shm();
 }
 

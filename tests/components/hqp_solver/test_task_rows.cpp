@@ -163,6 +163,37 @@ TEST(TaskTargets, NonFiniteTargetsAreRefusedAndThePreviousTargetKept) {
   }
 }
 
+// A state on the wire with a NaN joint position, a NaN base position or a zero quaternion is
+// refused with the entry named (it would make every row non-finite); a good one is taken.
+TEST(StateFromWire, NonFiniteStatesAreRefusedNamingTheEntry) {
+  Controller c(talosConfig(kTaskLevels));
+  const Eigen::VectorXd q0 = perturbed(c, 12);
+  std::vector<double> joints;
+  for (size_t i = 1; i < c.model().joints.size(); ++i) joints.push_back(q0[c.model().joints[i].idx_q]);
+  const double p[3] = {q0[0], q0[1], q0[2]};
+  const double quat[4] = {q0[3], q0[4], q0[5], q0[6]};
+  Eigen::VectorXd q;
+  c.configurationFromWire(p, quat, joints, q);
+  EXPECT_LT((q - q0).norm(), 1e-12);
+  auto refusal = [&](const double* pp, const double* qq, const std::vector<double>& jj) -> std::string {
+    try {
+      c.configurationFromWire(pp, qq, jj, q);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::vector<double> bad = joints;
+  bad[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refusal(p, quat, bad), "state joint '" + c.wireJointNames()[3] + "' position is nan");
+  const double p_nan[3] = {0.0, std::numeric_limits<double>::quiet_NaN(), 1.0};
+  EXPECT_NE(refusal(p_nan, quat, joints).find("state base pose is not a pose: position (0, nan, 1)"), std::string::npos);
+  const double zero[4] = {0, 0, 0, 0};
+  EXPECT_NE(refusal(p, zero, joints).find("quaternion (x, y, z, w) (0, 0, 0, 0)"), std::string::npos);
+  const double q_inf[4] = {0, 0, std::numeric_limits<double>::infinity(), 1};
+  EXPECT_NE(refusal(p, q_inf, joints).find("state base pose is not a pose"), std::string::npos);
+}
+
 TEST(TaskRows, JointLimitRowsAreSimpleBoundsOfTheGeometryFormula) {
   Controller c(talosConfig(R"([{"name": "limits", "tasks": [{"name": "jl", "type": "joint_limits", "k": 0.5}]}])"));
   const Eigen::VectorXd q = perturbed(c, 11);

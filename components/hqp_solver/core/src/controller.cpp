@@ -110,11 +110,26 @@ void Controller::configurationFromWire(const double p[3], const double quat[4], 
   if (joints.size() != wire_joint_to_idx_q_.size())
     throw std::invalid_argument("state has " + std::to_string(joints.size()) + " positions for " +
                                 std::to_string(wire_joint_to_idx_q_.size()) + " joints");
+  // A non-finite entry would make every row of the problem non-finite: the state is refused
+  // here, naming the entry, instead of the solver naming a row of the problem built from it.
+  for (size_t i = 0; i < joints.size(); ++i) {
+    if (std::isfinite(joints[i])) continue;
+    std::ostringstream os;
+    os << "state joint '" << wire_names_[i] << "' position is " << joints[i];
+    throw std::invalid_argument(os.str());
+  }
   q.resize(model_->nq);  // no-op once sized
   if (model_->free_flyer) {
     const int o = model_->joints[0].idx_q;
     Eigen::Vector4d c(quat[0], quat[1], quat[2], quat[3]);
-    c /= c.norm();  // forwardKinematics takes the quaternion as given
+    const double norm = c.norm();
+    if (!std::isfinite(p[0] + p[1] + p[2]) || !(norm > 1e-6) || !std::isfinite(norm)) {
+      std::ostringstream os;
+      os << "state base pose is not a pose: position (" << p[0] << ", " << p[1] << ", " << p[2]
+         << "), quaternion (x, y, z, w) (" << quat[0] << ", " << quat[1] << ", " << quat[2] << ", " << quat[3] << ")";
+      throw std::invalid_argument(os.str());
+    }
+    c /= norm;  // forwardKinematics takes the quaternion as given
     for (int i = 0; i < 3; ++i) q[o + i] = p[i];
     for (int i = 0; i < 4; ++i) q[o + 3 + i] = c[i];
   }
