@@ -401,25 +401,25 @@ TEST(RobotState, BadArgumentsExitNonZero) {
   auto status = no_urdf.wait(10s);
   ASSERT_TRUE(status.has_value());
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
-  // An age limit below one period would refuse every command (each answers a state at least
-  // one period old): refused with the flag named.
+  // robot_state with `args` exits 2 before any participant, its log naming `text` once.
   const std::string dir = hqp::test::make_temp_dir("robot_state_args");
-  hqp::test::ChildProcess short_age(
-      hqp::test::with_log({HQP_ROBOT_STATE_EXE, "--urdf", kPanda, "--command-max-age-ms", "0.5"}, dir + "/log"));
-  status = short_age.wait(10s);
-  ASSERT_TRUE(status.has_value());
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
-  EXPECT_EQ(hqp::test::count_lines_with(dir + "/log", "--command-max-age-ms must be at least one period"), 1)
-      << hqp::test::read_text(dir + "/log");
+  int runs = 0;
+  auto expect_refused = [&](const std::vector<std::string>& args, const std::string& text) {
+    std::vector<std::string> argv{HQP_ROBOT_STATE_EXE, "--urdf", kPanda};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const std::string log = dir + "/log" + std::to_string(++runs);
+    hqp::test::ChildProcess p(hqp::test::with_log(argv, log));
+    const auto st = p.wait(10s);
+    ASSERT_TRUE(st.has_value()) << text;
+    EXPECT_TRUE(WIFEXITED(*st) && WEXITSTATUS(*st) == 2) << hqp::test::read_text(log);
+    EXPECT_EQ(hqp::test::count_lines_with(log, text), 1) << hqp::test::read_text(log);
+  };
+  // An age limit below one period would refuse every command (each answers a state at least
+  // one period old).
+  expect_refused({"--command-max-age-ms", "0.5"}, "--command-max-age-ms must be at least one period");
   // A rate whose period rounds to 0 ns (found by fuzzing the config: rate_hz 1e308 stopped the
   // loop with "loop period must be > 0", exit 1, the key unnamed).
-  hqp::test::ChildProcess huge_rate(
-      hqp::test::with_log({HQP_ROBOT_STATE_EXE, "--urdf", kPanda, "--rate", "1e308"}, dir + "/log_rate"));
-  status = huge_rate.wait(10s);
-  ASSERT_TRUE(status.has_value());
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
-  EXPECT_EQ(hqp::test::count_lines_with(dir + "/log_rate", "--rate (rate_hz) must be in (0, 100000] Hz, got 1e+308"), 1)
-      << hqp::test::read_text(dir + "/log_rate");
+  expect_refused({"--rate", "1e308"}, "--rate (rate_hz) must be in (0, 100000] Hz, got 1e+308");
   hqp::test::ChildProcess missing({HQP_ROBOT_STATE_EXE, "--urdf", "/nonexistent.urdf", "--domain", "86"});
   status = missing.wait(10s);
   ASSERT_TRUE(status.has_value());
