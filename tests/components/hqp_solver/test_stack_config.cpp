@@ -78,6 +78,11 @@ TEST(StackConfig, OtherErrors) {
   EXPECT_NE(errorOf([] { talosConfig("[]"); }).find("field 'levels'"), std::string::npos);
   EXPECT_NE(errorOf([] { parseStackConfig("{", "broken.json"); }).find("broken.json: not valid JSON"),
             std::string::npos);
+  // A number beyond a double: the JSON library's out_of_range, not a parse_error (found by
+  // tests/fuzz/run_fuzz.sh --target stack; it escaped without the file's name).
+  EXPECT_NE(errorOf([] { parseStackConfig(R"({"comment": 1e999})", "huge.json"); })
+                .find("huge.json: not valid JSON: [json.exception.out_of_range.406] number overflow"),
+            std::string::npos);
   EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "t", "type": "joint_limits", "k": 2}]}])"); })
                 .find("field 'k': must be in (0, 1]"), std::string::npos);
   EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "c", "type": "external"}]}])", R"("timing": {"mode": "fast"},)"); })

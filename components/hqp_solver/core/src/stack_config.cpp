@@ -269,7 +269,7 @@ StackConfig parseStackConfig(const std::string& json_text, const std::string& or
   json root;
   try {
     root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range.406: a number overflow (1e999)
     at.fail("", std::string("not valid JSON: ") + e.what());
   }
   if (!root.is_object()) at.fail("", "expected a JSON object");
