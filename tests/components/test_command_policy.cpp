@@ -3,6 +3,8 @@
 // the state the command answers.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "command_policy.hpp"
 
 namespace {
@@ -36,6 +38,11 @@ TEST(CommandPolicy, AgeLimitInWholePeriods) {
   EXPECT_EQ(periods_in(20.0, 500.0), 10u);
   EXPECT_EQ(periods_in(2.5, 1000.0), 2u);
   EXPECT_EQ(periods_in(1.0, 1000.0), 1u);
+  // Beyond any count of states: no limit (the cast of such a double would be undefined).
+  EXPECT_EQ(periods_in(1e300, 1000.0), std::numeric_limits<uint64_t>::max());
+  EXPECT_EQ(periods_in(std::numeric_limits<double>::infinity(), 1000.0), std::numeric_limits<uint64_t>::max());
+  EXPECT_EQ(choose_drive(Drive::kWaiting, tracking(1), 1000000, CommandLimits{20 * kMs, periods_in(1e300, 1000.0)}),
+            Drive::kTracking);
 }
 
 TEST(CommandPolicy, NoCommandKeepsTheCurrentDrive) {
