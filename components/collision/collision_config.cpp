@@ -115,6 +115,15 @@ void check_collision_config(const CollisionConfig& cfg) {
     throw std::invalid_argument("max_rows_per_pair must be >= 1 (got " + std::to_string(cfg.plane.max_rows_per_pair) +
                                 ")");
   }
+  // QoS durations (converted to nanoseconds) and the run's length: a negative value was taken
+  // (a negative duration ran until a signal, as 0 does).
+  if (!(cfg.deadline_ms > 0 && cfg.deadline_ms <= 1e9))
+    throw std::invalid_argument("deadline_ms / --deadline-ms must be in (0, 1e9] (got " + number(cfg.deadline_ms) + ")");
+  if (!(cfg.lease_ms > 0 && cfg.lease_ms <= 1e9))
+    throw std::invalid_argument("lease_ms / --lease-ms must be in (0, 1e9] (got " + number(cfg.lease_ms) + ")");
+  if (!(cfg.duration_s >= 0 && cfg.duration_s <= 1e9))
+    throw std::invalid_argument("duration_s / --duration must be in [0, 1e9] s, 0 until a signal (got " +
+                                number(cfg.duration_s) + ")");
 }
 
 }  // namespace hqp::components

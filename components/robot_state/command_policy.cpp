@@ -14,6 +14,12 @@ uint64_t periods_in(double ms, double rate_hz) {
   return periods > 0 ? static_cast<uint64_t>(periods) : 0;
 }
 
+int64_t saturating_ns(double ms) {
+  const double ns = std::round(ms * 1e6);
+  if (!(ns < 9.2e18)) return std::numeric_limits<int64_t>::max();
+  return ns > 0 ? static_cast<int64_t>(ns) : 0;
+}
+
 Drive choose_drive(Drive current, const CommandFacts& cmd, uint64_t producing_seq, const CommandLimits& limits) {
   if (!cmd.have) return current;
   if (cmd.since_received_ns > limits.timeout_ns) return Drive::kRest;

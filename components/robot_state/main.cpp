@@ -6,6 +6,7 @@
 
 #include "cli_args.hpp"
 #include "hqp_dds/realtime.hpp"
+#include "command_policy.hpp"
 #include "control_loop.hpp"
 #include "hqp/geometry/srdf.hpp"
 #include "hqp_dds/histogram.hpp"
@@ -69,13 +70,18 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
     throw std::invalid_argument(why.str());
   }
   if (cfg.joint_states_decimation < 0) throw std::invalid_argument("--joint-states-decimation must be >= 0");
+  // QoS durations and the run's length: a negative or zero value was taken (a negative
+  // --duration ran until a signal, as 0 does).
+  if (!(cfg.deadline_ms > 0)) throw std::invalid_argument("--deadline-ms (deadline_ms) must be > 0");
+  if (!(cfg.lease_ms > 0)) throw std::invalid_argument("--lease-ms (lease_ms) must be > 0");
+  if (!(cfg.duration_s >= 0)) throw std::invalid_argument("--duration (duration_s) must be >= 0 (0: until a signal)");
   if (!cfg.initial_posture.empty() && cfg.srdf.empty()) {
     throw std::invalid_argument("--posture needs an SRDF (--srdf)");
   }
 }
 
 std::chrono::nanoseconds from_ms(double ms) {
-  return std::chrono::nanoseconds(static_cast<long long>(ms * 1e6));
+  return std::chrono::nanoseconds(saturating_ns(ms));
 }
 
 }  // namespace

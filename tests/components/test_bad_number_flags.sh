@@ -31,6 +31,16 @@ check 2 --margin x "$BIN/hqp-model" --margin x
 check 2 --hull-tolerance nan "$BIN/hqp-model" --hull-tolerance nan
 check 2 --position a "$BIN/hqp-target" --task hand --position 1,a,3
 check 2 --rt-priority 5x "$BIN/robot_state" --rt-priority 5x
+# Numbers that parse but are out of range, refused with the flag named (each was taken: a
+# negative QoS deadline or lease, a negative --duration that ran until a signal, a negative
+# --sync-timeout-ms read as "not given").
+check 2 --deadline-ms "must be in (0, 1e9] ms, got -5" "$BIN/hqp_solver" --deadline-ms -5
+check 2 --lease-ms "must be in (0, 1e9] ms, got 0" "$BIN/hqp_solver" --lease-ms 0
+check 2 --sync-timeout-ms "must be in [0, 1e9] ms, got -5" "$BIN/hqp_solver" --sync-timeout-ms -5
+check 2 --deadline-ms "must be > 0" "$BIN/robot_state" --urdf none.urdf --deadline-ms -5
+check 2 --duration "must be >= 0" "$BIN/robot_state" --urdf none.urdf --duration -1
+check 2 --lease-ms "must be in (0, 1e9] (got 0)" "$BIN/collision" --urdf none.urdf --level 0 --lease-ms 0
+check 2 --duration "must be in [0, 1e9] s" "$BIN/collision" --urdf none.urdf --level 0 --duration -1
 check 1 --repeat x "$BIN/hqp-solve" --repeat x
 check 2 --repeat 5x "$BIN/hqp-bench" --repeat 5x
 check 2 --iterations x "$BIN/hqp-geometry-bench" --iterations x

@@ -45,6 +45,16 @@ TEST(CommandPolicy, AgeLimitInWholePeriods) {
             Drive::kTracking);
 }
 
+TEST(CommandPolicy, MillisecondsInNanosecondsSaturate) {
+  EXPECT_EQ(hqp::components::saturating_ns(20.0), 20 * kMs);
+  EXPECT_EQ(hqp::components::saturating_ns(0.0), 0);
+  EXPECT_EQ(hqp::components::saturating_ns(1e300), std::numeric_limits<int64_t>::max());
+  // A timeout of 1e300 ms is never reached (llround of 1e306 had given a negative timeout).
+  CommandLimits l = limits_1khz();
+  l.timeout_ns = hqp::components::saturating_ns(1e300);
+  EXPECT_EQ(choose_drive(Drive::kTracking, tracking(999, 3600000 * kMs), 1000, l), Drive::kTracking);
+}
+
 TEST(CommandPolicy, NoCommandKeepsTheCurrentDrive) {
   const CommandFacts none;
   EXPECT_EQ(choose_drive(Drive::kWaiting, none, 5, limits_1khz()), Drive::kWaiting);

@@ -1,6 +1,7 @@
 // hqp_solver: the whole-body controller process (docs: components/hqp_solver/README.md).
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,21 @@ Args parse(const std::vector<std::string>& rest) {
     else if (s == "--check") a.check = true;
     else if (s == "--help" || s == "-h") a.help = true;
     else throw std::invalid_argument("unknown argument " + s);
+  }
+  // QoS durations, in microseconds below: (0, 1e9] ms (a negative deadline was taken, and a
+  // value beyond a long's microseconds would not convert).
+  // --sync-timeout-ms: -1 (not given) or [0, 1e9] ms; -5 was read as "not given".
+  if (a.sync_timeout_ms != -1 && !(a.sync_timeout_ms >= 0 && a.sync_timeout_ms <= 1e9)) {
+    std::ostringstream why;
+    why << "--sync-timeout-ms must be in [0, 1e9] ms, got " << a.sync_timeout_ms;
+    throw std::invalid_argument(why.str());
+  }
+  for (const auto& [flag, ms] : {std::pair{"--deadline-ms", a.deadline_ms}, std::pair{"--lease-ms", a.lease_ms}}) {
+    if (!(ms > 0 && ms <= 1e9)) {
+      std::ostringstream why;
+      why << flag << " must be in (0, 1e9] ms, got " << ms;
+      throw std::invalid_argument(why.str());
+    }
   }
   return a;
 }

@@ -103,6 +103,10 @@ TEST(StackConfig, SolverOptionsAndTyposInTheFileObjects) {
   EXPECT_NE(errorOf([&] { talosConfig(levels, R"("solver": {"compute_multiplier": true},)"); })
                 .find("field 'solver.compute_multiplier': not a field of the stack file's solver"),
             std::string::npos);
+  EXPECT_NE(errorOf([&] { talosConfig(levels, R"("timing": {"sync_timeout_ms": -5},)"); })
+                .find("field 'timing.sync_timeout_ms': must be in [0, 1e9]"), std::string::npos);
+  EXPECT_NE(errorOf([&] { talosConfig(levels, R"("timing": {"state_deadline_ms": 0},)"); })
+                .find("field 'timing.state_deadline_ms': must be in (0, 1e9]"), std::string::npos);
   EXPECT_NE(errorOf([&] { talosConfig(levels, R"("timing": {"block_deadline": 20},)"); })
                 .find("field 'timing.block_deadline'"), std::string::npos);
   // An object's place holding something else is refused by name (it once escaped as a JSON

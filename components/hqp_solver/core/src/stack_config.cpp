@@ -305,6 +305,13 @@ StackConfig parseStackConfig(const std::string& json_text, const std::string& or
     cfg.timing.sync_timeout_s = number(*t, "sync_timeout_ms", 50, at) * 1e-3;
     cfg.timing.block_deadline_s = number(*t, "block_deadline_ms", 20, at) * 1e-3;
     cfg.timing.state_deadline_s = number(*t, "state_deadline_ms", 100, at) * 1e-3;
+    // A negative wait or deadline was taken as it came.
+    if (!(cfg.timing.sync_timeout_s >= 0 && cfg.timing.sync_timeout_s <= 1e6))
+      at.fail("timing.sync_timeout_ms", "must be in [0, 1e9]");
+    if (!(cfg.timing.block_deadline_s > 0 && cfg.timing.block_deadline_s <= 1e6))
+      at.fail("timing.block_deadline_ms", "must be in (0, 1e9]");
+    if (!(cfg.timing.state_deadline_s > 0 && cfg.timing.state_deadline_s <= 1e6))
+      at.fail("timing.state_deadline_ms", "must be in (0, 1e9]");
   }
   const std::string unlisted = text(root, "unlisted_blocks", at, "reject");
   if (unlisted == "reject") cfg.unlisted = UnlistedBlocks::kReject;
