@@ -1,6 +1,7 @@
 // hqp-record: writes the graph's control topics to a JSONL file (one line per sample, with the
 // topic and the reception time) until SIGINT/SIGTERM, --duration or --max-samples; for plots
 // and integration tests.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -88,7 +89,12 @@ int run(int argc, char** argv) {
     topics = split(args.value("--topics").value_or(
         "robot_state,joint_velocity_command,solver_diagnostics,constraint_blocks,task_targets"));
     duration_s = args.number("--duration", 0);
-    max_samples = static_cast<uint64_t>(args.number("--max-samples", 0));
+    const double max_samples_value = args.number("--max-samples", 0);
+    // A negative --duration ran until a signal, a negative --max-samples wrapped to a huge count.
+    if (!(duration_s >= 0 && duration_s <= 1e9)) throw std::invalid_argument("--duration must be in [0, 1e9] s");
+    if (!(max_samples_value >= 0 && max_samples_value <= 1e15 && max_samples_value == std::floor(max_samples_value)))
+      throw std::invalid_argument("--max-samples must be a whole number >= 0");
+    max_samples = static_cast<uint64_t>(max_samples_value);
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
     if (output.empty()) throw std::invalid_argument("--output is required");
     if (topics.empty()) throw std::invalid_argument("no topic to record");

@@ -41,6 +41,10 @@ check 2 --deadline-ms "must be > 0" "$BIN/robot_state" --urdf none.urdf --deadli
 check 2 --duration "must be >= 0" "$BIN/robot_state" --urdf none.urdf --duration -1
 check 2 --lease-ms "must be in (0, 1e9] (got 0)" "$BIN/collision" --urdf none.urdf --level 0 --lease-ms 0
 check 2 --duration "must be in [0, 1e9] s" "$BIN/collision" --urdf none.urdf --level 0 --duration -1
+check 2 --duration "must be in [0, 1e9] s" "$BIN/hqp-record" --output - --duration -1
+check 2 --max-samples "a whole number >= 0" "$BIN/hqp-record" --output - --max-samples -3
+check 2 --duration "must be in [0, 1e9] s" "$BIN/hqp-target" --task hand --position 1,2,3 --duration -1
+check 2 --wait-matched "a whole number >= 0" "$BIN/hqp-target" --task hand --position 1,2,3 --wait-matched -1
 check 1 --repeat x "$BIN/hqp-solve" --repeat x
 check 2 --repeat 5x "$BIN/hqp-bench" --repeat 5x
 check 2 --iterations x "$BIN/hqp-geometry-bench" --iterations x
