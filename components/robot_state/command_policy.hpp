@@ -34,12 +34,9 @@ struct CommandFacts {
   uint64_t state_seq = 0;        // the state it answers (0: none)
 };
 
-// The number of whole loop periods in `ms` at `rate_hz` (the age limit in states).
+// The number of whole loop periods in `ms` at `rate_hz` (the age limit in states; robot_state
+// bounds ms to 1e9 and the rate to 1e5 Hz, so the count fits).
 uint64_t periods_in(double ms, double rate_hz);
-
-// `ms` (>= 0) in nanoseconds, saturated at INT64_MAX: a setting of 1e300 ms means "never", where
-// a plain cast of a double beyond int64's range is undefined (llround gave a negative timeout).
-int64_t saturating_ns(double ms);
 
 // The drive of the cycle that produces state `producing_seq` (first state: 1), from `current`.
 Drive choose_drive(Drive current, const CommandFacts& cmd, uint64_t producing_seq, const CommandLimits& limits);

@@ -1,7 +1,6 @@
 #include "control_loop.hpp"
 
 #include <cmath>
-#include <limits>
 
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/shutdown.hpp"
@@ -55,12 +54,9 @@ LoopStats run_control_loop(const RobotStateConfig& cfg, const StateLayout& layou
                            dds::Writer<msg::JointState>* joint_states_writer) {
   const auto period_ns = static_cast<int64_t>(std::llround(1e9 / cfg.rate_hz));
   CommandLimits limits;
-  limits.timeout_ns = saturating_ns(cfg.command_timeout_ms);
+  limits.timeout_ns = static_cast<int64_t>(std::llround(cfg.command_timeout_ms * 1e6));  // <= 1e9 ms: main.cpp
   limits.max_age_states = periods_in(cfg.command_max_age_ms, cfg.rate_hz);
-  // A duration beyond int64's nanoseconds (1e300 s) runs until a signal, as 0 does.
-  const int64_t run_ns = saturating_ns(cfg.duration_s * 1e3);
-  const int64_t stop_ns =
-      cfg.duration_s > 0 && run_ns < std::numeric_limits<int64_t>::max() - monotonic_ns() ? monotonic_ns() + run_ns : 0;
+  const int64_t stop_ns = cfg.duration_s > 0 ? monotonic_ns() + static_cast<int64_t>(cfg.duration_s * 1e9) : 0;
 
   // Every buffer sized once: the loop does not allocate.
   AcceptedCommand cmd;

@@ -6,7 +6,6 @@
 
 #include "cli_args.hpp"
 #include "hqp_dds/realtime.hpp"
-#include "command_policy.hpp"
 #include "control_loop.hpp"
 #include "hqp/geometry/srdf.hpp"
 #include "hqp_dds/histogram.hpp"
@@ -61,7 +60,17 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
     why << "--rate (rate_hz) must be in (0, 100000] Hz, got " << cfg.rate_hz;
     throw std::invalid_argument(why.str());
   }
-  if (!(cfg.command_timeout_ms > 0)) throw std::invalid_argument("--command-timeout-ms must be > 0");
+  // Every duration in (0, 1e9] ms (durations: [0, 1e9] s), as collision and hqp_solver check
+  // theirs: a negative one was taken (a negative --duration ran until a signal), and the bound
+  // keeps each one's nanoseconds inside int64 (1e300 ms had become a negative timeout).
+  auto in_range = [](const char* what, double v, double lo, bool lo_open, double hi) {
+    if (lo_open ? v > lo && v <= hi : v >= lo && v <= hi) return;
+    std::ostringstream why;
+    why << what << " must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << v;
+    throw std::invalid_argument(why.str());
+  };
+  in_range("--command-timeout-ms (command_timeout_ms)", cfg.command_timeout_ms, 0, true, 1e9);
+  in_range("--command-max-age-ms (command_max_age_ms)", cfg.command_max_age_ms, 0, true, 1e9);
   // At least one period: a command always answers a state at least one period old.
   if (!(cfg.command_max_age_ms * 1e-3 * cfg.rate_hz >= 1.0 - 1e-9)) {
     std::ostringstream why;
@@ -70,18 +79,16 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
     throw std::invalid_argument(why.str());
   }
   if (cfg.joint_states_decimation < 0) throw std::invalid_argument("--joint-states-decimation must be >= 0");
-  // QoS durations and the run's length: a negative or zero value was taken (a negative
-  // --duration ran until a signal, as 0 does).
-  if (!(cfg.deadline_ms > 0)) throw std::invalid_argument("--deadline-ms (deadline_ms) must be > 0");
-  if (!(cfg.lease_ms > 0)) throw std::invalid_argument("--lease-ms (lease_ms) must be > 0");
-  if (!(cfg.duration_s >= 0)) throw std::invalid_argument("--duration (duration_s) must be >= 0 (0: until a signal)");
+  in_range("--deadline-ms (deadline_ms)", cfg.deadline_ms, 0, true, 1e9);
+  in_range("--lease-ms (lease_ms)", cfg.lease_ms, 0, true, 1e9);
+  in_range("--duration (duration_s), 0 until a signal,", cfg.duration_s, 0, false, 1e9);
   if (!cfg.initial_posture.empty() && cfg.srdf.empty()) {
     throw std::invalid_argument("--posture needs an SRDF (--srdf)");
   }
 }
 
 std::chrono::nanoseconds from_ms(double ms) {
-  return std::chrono::nanoseconds(saturating_ns(ms));
+  return std::chrono::nanoseconds(static_cast<long long>(ms * 1e6));  // ms <= 1e9: apply_flags
 }
 
 }  // namespace

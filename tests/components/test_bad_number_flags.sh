@@ -37,8 +37,9 @@ check 2 --rt-priority 5x "$BIN/robot_state" --rt-priority 5x
 check 2 --deadline-ms "must be in (0, 1e9] ms, got -5" "$BIN/hqp_solver" --deadline-ms -5
 check 2 --lease-ms "must be in (0, 1e9] ms, got 0" "$BIN/hqp_solver" --lease-ms 0
 check 2 --sync-timeout-ms "must be in [0, 1e9] ms, got -5" "$BIN/hqp_solver" --sync-timeout-ms -5
-check 2 --deadline-ms "must be > 0" "$BIN/robot_state" --urdf none.urdf --deadline-ms -5
-check 2 --duration "must be >= 0" "$BIN/robot_state" --urdf none.urdf --duration -1
+check 2 --deadline-ms "must be in (0, 1e+09], got -5" "$BIN/robot_state" --urdf none.urdf --deadline-ms -5
+check 2 --duration "must be in [0, 1e+09], got -1" "$BIN/robot_state" --urdf none.urdf --duration -1
+check 2 --command-timeout-ms "must be in (0, 1e+09], got 1e+300" "$BIN/robot_state" --urdf none.urdf --command-timeout-ms 1e300
 check 2 --lease-ms "must be in (0, 1e9] (got 0)" "$BIN/collision" --urdf none.urdf --level 0 --lease-ms 0
 check 2 --duration "must be in [0, 1e9] s" "$BIN/collision" --urdf none.urdf --level 0 --duration -1
 check 2 --duration "must be in [0, 1e9] s" "$BIN/hqp-record" --output - --duration -1

@@ -3,8 +3,6 @@
 // the state the command answers.
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include "command_policy.hpp"
 
 namespace {
@@ -38,21 +36,7 @@ TEST(CommandPolicy, AgeLimitInWholePeriods) {
   EXPECT_EQ(periods_in(20.0, 500.0), 10u);
   EXPECT_EQ(periods_in(2.5, 1000.0), 2u);
   EXPECT_EQ(periods_in(1.0, 1000.0), 1u);
-  // Beyond any count of states: no limit (the cast of such a double would be undefined).
-  EXPECT_EQ(periods_in(1e300, 1000.0), std::numeric_limits<uint64_t>::max());
-  EXPECT_EQ(periods_in(std::numeric_limits<double>::infinity(), 1000.0), std::numeric_limits<uint64_t>::max());
-  EXPECT_EQ(choose_drive(Drive::kWaiting, tracking(1), 1000000, CommandLimits{20 * kMs, periods_in(1e300, 1000.0)}),
-            Drive::kTracking);
-}
-
-TEST(CommandPolicy, MillisecondsInNanosecondsSaturate) {
-  EXPECT_EQ(hqp::components::saturating_ns(20.0), 20 * kMs);
-  EXPECT_EQ(hqp::components::saturating_ns(0.0), 0);
-  EXPECT_EQ(hqp::components::saturating_ns(1e300), std::numeric_limits<int64_t>::max());
-  // A timeout of 1e300 ms is never reached (llround of 1e306 had given a negative timeout).
-  CommandLimits l = limits_1khz();
-  l.timeout_ns = hqp::components::saturating_ns(1e300);
-  EXPECT_EQ(choose_drive(Drive::kTracking, tracking(999, 3600000 * kMs), 1000, l), Drive::kTracking);
+  EXPECT_EQ(periods_in(1e9, 1e5), 100000000000u);  // the largest limit robot_state takes
 }
 
 TEST(CommandPolicy, NoCommandKeepsTheCurrentDrive) {
