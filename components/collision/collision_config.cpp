@@ -5,7 +5,6 @@
 #include <fstream>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -16,11 +15,7 @@ namespace hqp::components {
 namespace {
 
 // std::to_string prints 6 decimals ("0.000000" for 1e-9); the shortest exact form is clearer.
-std::string number(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
+std::string number(double x) { return cli::format_number(x); }
 
 std::string relative_to(const std::string& file, const std::string& path) {
   if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
@@ -117,13 +112,9 @@ void check_collision_config(const CollisionConfig& cfg) {
   }
   // QoS durations (converted to nanoseconds) and the run's length: a negative value was taken
   // (a negative duration ran until a signal, as 0 does).
-  if (!(cfg.deadline_ms > 0 && cfg.deadline_ms <= 1e9))
-    throw std::invalid_argument("deadline_ms / --deadline-ms must be in (0, 1e9] (got " + number(cfg.deadline_ms) + ")");
-  if (!(cfg.lease_ms > 0 && cfg.lease_ms <= 1e9))
-    throw std::invalid_argument("lease_ms / --lease-ms must be in (0, 1e9] (got " + number(cfg.lease_ms) + ")");
-  if (!(cfg.duration_s >= 0 && cfg.duration_s <= 1e9))
-    throw std::invalid_argument("duration_s / --duration must be in [0, 1e9] s, 0 until a signal (got " +
-                                number(cfg.duration_s) + ")");
+  cli::require_in("--deadline-ms (deadline_ms)", cfg.deadline_ms, cli::above(0, 1e9), "ms");
+  cli::require_in("--lease-ms (lease_ms)", cfg.lease_ms, cli::above(0, 1e9), "ms");
+  cli::require_in("--duration (duration_s), 0 until a signal,", cfg.duration_s, cli::within(0, 1e9), "s");
 }
 
 }  // namespace hqp::components

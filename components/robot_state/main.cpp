@@ -55,22 +55,15 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
   if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
   if (cfg.urdf.empty()) throw std::invalid_argument("no URDF (--urdf or \"urdf\" in --config)");
   // Up to 100 kHz (a 10 us period): beyond, the period in ns rounds towards 0 (1e308 Hz: 0 ns).
-  if (!(cfg.rate_hz > 0 && cfg.rate_hz <= 1e5)) {
-    std::ostringstream why;
-    why << "--rate (rate_hz) must be in (0, 100000] Hz, got " << cfg.rate_hz;
-    throw std::invalid_argument(why.str());
-  }
+  using hqp::cli::above;
+  using hqp::cli::require_in;
+  using hqp::cli::within;
+  require_in("--rate (rate_hz)", cfg.rate_hz, above(0, 1e5), "Hz");
   // Every duration in (0, 1e9] ms (durations: [0, 1e9] s), as collision and hqp_solver check
   // theirs: a negative one was taken (a negative --duration ran until a signal), and the bound
   // keeps each one's nanoseconds inside int64 (1e300 ms had become a negative timeout).
-  auto in_range = [](const char* what, double v, double lo, bool lo_open, double hi) {
-    if (lo_open ? v > lo && v <= hi : v >= lo && v <= hi) return;
-    std::ostringstream why;
-    why << what << " must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << v;
-    throw std::invalid_argument(why.str());
-  };
-  in_range("--command-timeout-ms (command_timeout_ms)", cfg.command_timeout_ms, 0, true, 1e9);
-  in_range("--command-max-age-ms (command_max_age_ms)", cfg.command_max_age_ms, 0, true, 1e9);
+  require_in("--command-timeout-ms (command_timeout_ms)", cfg.command_timeout_ms, above(0, 1e9), "ms");
+  require_in("--command-max-age-ms (command_max_age_ms)", cfg.command_max_age_ms, above(0, 1e9), "ms");
   // At least one period: a command always answers a state at least one period old.
   if (!(cfg.command_max_age_ms * 1e-3 * cfg.rate_hz >= 1.0 - 1e-9)) {
     std::ostringstream why;
@@ -79,9 +72,9 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
     throw std::invalid_argument(why.str());
   }
   if (cfg.joint_states_decimation < 0) throw std::invalid_argument("--joint-states-decimation must be >= 0");
-  in_range("--deadline-ms (deadline_ms)", cfg.deadline_ms, 0, true, 1e9);
-  in_range("--lease-ms (lease_ms)", cfg.lease_ms, 0, true, 1e9);
-  in_range("--duration (duration_s), 0 until a signal,", cfg.duration_s, 0, false, 1e9);
+  require_in("--deadline-ms (deadline_ms)", cfg.deadline_ms, above(0, 1e9), "ms");
+  require_in("--lease-ms (lease_ms)", cfg.lease_ms, above(0, 1e9), "ms");
+  require_in("--duration (duration_s), 0 until a signal,", cfg.duration_s, within(0, 1e9), "s");
   if (!cfg.initial_posture.empty() && cfg.srdf.empty()) {
     throw std::invalid_argument("--posture needs an SRDF (--srdf)");
   }

@@ -127,7 +127,9 @@ int run(int argc, char** argv) {
     rate = args.number("--rate", 1000);
     wait_s = args.number("--wait", 20);
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
-    if (duration_s <= 0 || rate <= 0) throw std::invalid_argument("--duration and --rate must be > 0");
+    hqp::cli::require_in("--duration", duration_s, hqp::cli::above(0, 1e9), "s");
+    hqp::cli::require_in("--rate", rate, hqp::cli::above(0, 1e6), "Hz");
+    hqp::cli::require_in("--wait", wait_s, hqp::cli::within(0, 1e9), "s");
   } catch (const std::invalid_argument& e) {
     std::cerr << "hqp-loop-bench: " << e.what() << " (see --help)\n";
     return 2;

@@ -91,9 +91,8 @@ int run(int argc, char** argv) {
     duration_s = args.number("--duration", 0);
     const double max_samples_value = args.number("--max-samples", 0);
     // A negative --duration ran until a signal, a negative --max-samples wrapped to a huge count.
-    if (!(duration_s >= 0 && duration_s <= 1e9)) throw std::invalid_argument("--duration must be in [0, 1e9] s");
-    if (!(max_samples_value >= 0 && max_samples_value <= 1e15 && max_samples_value == std::floor(max_samples_value)))
-      throw std::invalid_argument("--max-samples must be a whole number >= 0");
+    hqp::cli::require_in("--duration", duration_s, hqp::cli::within(0, 1e9), "s");
+    hqp::cli::require_whole("--max-samples", max_samples_value, 0, 1e15);
     max_samples = static_cast<uint64_t>(max_samples_value);
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
     if (output.empty()) throw std::invalid_argument("--output is required");

@@ -112,10 +112,9 @@ int run(int argc, char** argv) {
     timeout_s = args.number("--timeout", 10);
     duration_s = args.number("--duration", 0);
     // A negative --duration kept the writer until a signal; a negative count wrapped around.
-    if (!(wait_matched_value >= 0 && wait_matched_value <= 1e6 && wait_matched_value == std::floor(wait_matched_value)))
-      throw std::invalid_argument("--wait-matched must be a whole number >= 0");
-    if (!(timeout_s > 0 && timeout_s <= 1e9)) throw std::invalid_argument("--timeout must be in (0, 1e9] s");
-    if (!(duration_s >= 0 && duration_s <= 1e9)) throw std::invalid_argument("--duration must be in [0, 1e9] s");
+    hqp::cli::require_whole("--wait-matched", wait_matched_value, 0, 1e6);
+    hqp::cli::require_in("--timeout", timeout_s, hqp::cli::above(0, 1e9), "s");
+    hqp::cli::require_in("--duration", duration_s, hqp::cli::within(0, 1e9), "s");
     wait_matched = static_cast<size_t>(wait_matched_value);
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
   } catch (const std::invalid_argument& e) {

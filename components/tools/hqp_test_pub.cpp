@@ -56,14 +56,25 @@ int run(int argc, char** argv) {
     const std::string type_name = args.value("--type").value_or("RobotState");
     const auto topic_override = args.value("--topic");
     const double rate = args.number("--rate", 100.0);
-    const long count = static_cast<long>(args.number("--count", 0));
-    const size_t wait_matched = static_cast<size_t>(args.number("--wait-matched", 0));
+    const double count_value = args.number("--count", 0);
+    const double wait_matched_value = args.number("--wait-matched", 0);
     const double timeout = args.number("--timeout", 10.0);
-    dds::StreamTiming timing;
-    timing.deadline = std::chrono::microseconds(static_cast<long long>(1000 * args.number("--deadline-ms", 20)));
-    timing.liveliness_lease = std::chrono::microseconds(static_cast<long long>(1000 * args.number("--lease-ms", 50)));
+    const double deadline_ms = args.number("--deadline-ms", 20);
+    const double lease_ms = args.number("--lease-ms", 50);
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
-    if (rate <= 0) throw std::invalid_argument("--rate must be > 0");
+    // A negative --count ran until Ctrl-C, a negative --wait-matched wrapped around, a --rate
+    // of 1e308 gave a 0 ns period.
+    hqp::cli::require_in("--rate", rate, hqp::cli::above(0, 1e6), "Hz");
+    hqp::cli::require_whole("--count", count_value, 0, 1e15);
+    hqp::cli::require_whole("--wait-matched", wait_matched_value, 0, 1e6);
+    hqp::cli::require_in("--timeout", timeout, hqp::cli::above(0, 1e9), "s");
+    hqp::cli::require_in("--deadline-ms", deadline_ms, hqp::cli::above(0, 1e9), "ms");
+    hqp::cli::require_in("--lease-ms", lease_ms, hqp::cli::above(0, 1e9), "ms");
+    const long count = static_cast<long>(count_value);
+    const size_t wait_matched = static_cast<size_t>(wait_matched_value);
+    dds::StreamTiming timing;
+    timing.deadline = std::chrono::microseconds(static_cast<long long>(1000 * deadline_ms));
+    timing.liveliness_lease = std::chrono::microseconds(static_cast<long long>(1000 * lease_ms));
 
     std::vector<const dds::KnownType*> types;
     if (type_name == "all") {

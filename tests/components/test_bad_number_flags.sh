@@ -37,15 +37,20 @@ check 2 --rt-priority 5x "$BIN/robot_state" --rt-priority 5x
 check 2 --deadline-ms "must be in (0, 1e9] ms, got -5" "$BIN/hqp_solver" --deadline-ms -5
 check 2 --lease-ms "must be in (0, 1e9] ms, got 0" "$BIN/hqp_solver" --lease-ms 0
 check 2 --sync-timeout-ms "must be in [0, 1e9] ms, got -5" "$BIN/hqp_solver" --sync-timeout-ms -5
-check 2 --deadline-ms "must be in (0, 1e+09], got -5" "$BIN/robot_state" --urdf none.urdf --deadline-ms -5
-check 2 --duration "must be in [0, 1e+09], got -1" "$BIN/robot_state" --urdf none.urdf --duration -1
-check 2 --command-timeout-ms "must be in (0, 1e+09], got 1e+300" "$BIN/robot_state" --urdf none.urdf --command-timeout-ms 1e300
-check 2 --lease-ms "must be in (0, 1e9] (got 0)" "$BIN/collision" --urdf none.urdf --level 0 --lease-ms 0
-check 2 --duration "must be in [0, 1e9] s" "$BIN/collision" --urdf none.urdf --level 0 --duration -1
-check 2 --duration "must be in [0, 1e9] s" "$BIN/hqp-record" --output - --duration -1
-check 2 --max-samples "a whole number >= 0" "$BIN/hqp-record" --output - --max-samples -3
-check 2 --duration "must be in [0, 1e9] s" "$BIN/hqp-target" --task hand --position 1,2,3 --duration -1
-check 2 --wait-matched "a whole number >= 0" "$BIN/hqp-target" --task hand --position 1,2,3 --wait-matched -1
+check 2 --deadline-ms "must be in (0, 1e9] ms, got -5" "$BIN/robot_state" --urdf none.urdf --deadline-ms -5
+check 2 --duration "must be in [0, 1e9] s, got -1" "$BIN/robot_state" --urdf none.urdf --duration -1
+check 2 --command-timeout-ms "must be in (0, 1e9] ms, got 1e300" "$BIN/robot_state" --urdf none.urdf --command-timeout-ms 1e300
+check 2 --lease-ms "must be in (0, 1e9] ms, got 0" "$BIN/collision" --urdf none.urdf --level 0 --lease-ms 0
+check 2 --duration "must be in [0, 1e9] s, got -1" "$BIN/collision" --urdf none.urdf --level 0 --duration -1
+check 2 --duration "must be in [0, 1e9] s, got -1" "$BIN/hqp-record" --output - --duration -1
+check 2 --max-samples "must be a whole number in [0, 1e15], got -3" "$BIN/hqp-record" --output - --max-samples -3
+check 2 --duration "must be in [0, 1e9] s, got -1" "$BIN/hqp-target" --task hand --position 1,2,3 --duration -1
+check 2 --wait-matched "must be a whole number in [0, 1e6], got -1" "$BIN/hqp-target" --task hand --position 1,2,3 --wait-matched -1
+check 2 --count "must be a whole number in [0, 1e15], got -3" "$BIN/hqp-test-pub" --count -3
+check 2 --rate "must be in (0, 1e6] Hz, got 1e308" "$BIN/hqp-test-pub" --rate 1e308
+check 2 --lease-ms "must be in (0, 1e9] ms, got -1" "$BIN/hqp-test-pub" --lease-ms -1
+check 2 --wait "must be in [0, 1e9] s, got -2" "$BIN/hqp-loop-bench" --wait -2
+check 2 --rate "must be in (0, 1e6] Hz, got 0" "$BIN/hqp-loop-bench" --rate 0
 check 1 --repeat x "$BIN/hqp-solve" --repeat x
 check 2 --repeat 5x "$BIN/hqp-bench" --repeat 5x
 check 2 --iterations x "$BIN/hqp-geometry-bench" --iterations x

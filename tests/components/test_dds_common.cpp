@@ -88,6 +88,41 @@ TEST(Cli, NumbersSpanTheWholeTextAndAreFinite) {
   EXPECT_THROW(integer_arg("--steps", "1.5"), std::invalid_argument);
 }
 
+TEST(Cli, RangesAreCheckedWithOneWording) {
+  using namespace hqp::cli;
+  EXPECT_EQ(format_number(1e9), "1e9");
+  EXPECT_EQ(format_number(1e300), "1e300");
+  EXPECT_EQ(format_number(-5), "-5");
+  EXPECT_EQ(format_number(0.02), "0.02");
+  EXPECT_EQ(format_number(1.5e-7), "1.5e-7");
+  EXPECT_EQ(format_number(100000), "100000");
+  EXPECT_EQ(format_number(1e6), "1e6");
+  EXPECT_EQ(format_number(2500000), "2.5e6");
+  EXPECT_EQ(format_number(0.1 + 0.2), "0.30000000000000004");  // reads back as itself
+  EXPECT_EQ(format_number(std::nan("")), "nan");
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_EQ(message([] { require_in("--lease-ms (lease_ms)", 0, above(0, 1e9), "ms"); }),
+            "--lease-ms (lease_ms) must be in (0, 1e9] ms, got 0");
+  EXPECT_EQ(message([] { require_in("--duration", -1, within(0, 1e9), "s"); }),
+            "--duration must be in [0, 1e9] s, got -1");
+  EXPECT_EQ(message([] { require_in("x", std::nan(""), within(0, 1)); }), "x must be in [0, 1], got nan");
+  EXPECT_EQ(message([] { require_in("x", 2, Interval{0, 2, false, true}); }), "x must be in [0, 2), got 2");
+  EXPECT_EQ(message([] { require_in("x", 1e9, above(0, 1e9)); }), "no exception");
+  EXPECT_EQ(message([] { require_in("x", 0, within(0, 1e9)); }), "no exception");
+  EXPECT_EQ(message([] { require_whole("--max-samples", -3, 0, 1e15); }),
+            "--max-samples must be a whole number in [0, 1e15], got -3");
+  EXPECT_EQ(message([] { require_whole("--max-samples", 2.5, 0, 1e15); }),
+            "--max-samples must be a whole number in [0, 1e15], got 2.5");
+  EXPECT_EQ(message([] { require_whole("--max-samples", 7, 0, 1e15); }), "no exception");
+}
+
 TEST(Profile, EveryProfileKeepsUdpOnLoopback) {
   for (const char* name : {"hqp_local", "hqp_udp_loopback", "hqp_shm_only"}) {
     SCOPED_TRACE(name);

@@ -419,7 +419,7 @@ TEST(RobotState, BadArgumentsExitNonZero) {
   expect_refused({"--command-max-age-ms", "0.5"}, "--command-max-age-ms must be at least one period");
   // A rate whose period rounds to 0 ns (found by fuzzing the config: rate_hz 1e308 stopped the
   // loop with "loop period must be > 0", exit 1, the key unnamed).
-  expect_refused({"--rate", "1e308"}, "--rate (rate_hz) must be in (0, 100000] Hz, got 1e+308");
+  expect_refused({"--rate", "1e308"}, "--rate (rate_hz) must be in (0, 100000] Hz, got 1e308");
   hqp::test::ChildProcess missing({HQP_ROBOT_STATE_EXE, "--urdf", "/nonexistent.urdf", "--domain", "86"});
   status = missing.wait(10s);
   ASSERT_TRUE(status.has_value());

@@ -1,7 +1,6 @@
 // hqp_solver: the whole-body controller process (docs: components/hqp_solver/README.md).
 #include <cstdio>
 #include <cstring>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -63,18 +62,9 @@ Args parse(const std::vector<std::string>& rest) {
   // QoS durations, in microseconds below: (0, 1e9] ms (a negative deadline was taken, and a
   // value beyond a long's microseconds would not convert).
   // --sync-timeout-ms: -1 (not given) or [0, 1e9] ms; -5 was read as "not given".
-  if (a.sync_timeout_ms != -1 && !(a.sync_timeout_ms >= 0 && a.sync_timeout_ms <= 1e9)) {
-    std::ostringstream why;
-    why << "--sync-timeout-ms must be in [0, 1e9] ms, got " << a.sync_timeout_ms;
-    throw std::invalid_argument(why.str());
-  }
-  for (const auto& [flag, ms] : {std::pair{"--deadline-ms", a.deadline_ms}, std::pair{"--lease-ms", a.lease_ms}}) {
-    if (!(ms > 0 && ms <= 1e9)) {
-      std::ostringstream why;
-      why << flag << " must be in (0, 1e9] ms, got " << ms;
-      throw std::invalid_argument(why.str());
-    }
-  }
+  if (a.sync_timeout_ms != -1) hqp::cli::require_in("--sync-timeout-ms", a.sync_timeout_ms, hqp::cli::within(0, 1e9), "ms");
+  hqp::cli::require_in("--deadline-ms", a.deadline_ms, hqp::cli::above(0, 1e9), "ms");
+  hqp::cli::require_in("--lease-ms", a.lease_ms, hqp::cli::above(0, 1e9), "ms");
   return a;
 }
 

@@ -3,9 +3,11 @@
 // "stod", or reads "12x" as 12).
 #pragma once
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <optional>
@@ -47,6 +49,63 @@ inline double number_arg(const std::string& what, const std::string& text) {
 inline int integer_arg(const std::string& what, const std::string& text) {
   if (auto v = parse_int(text)) return *v;
   throw std::invalid_argument((what.empty() ? "" : what + ": ") + "expected an integer, got '" + text + "'");
+}
+
+/// The shortest text that reads back as v, exponents without '+' and leading zeros: "1e9",
+/// "0.02", "-5", "1e300", "nan"; whole numbers below 1e6 in full ("100000"). For messages:
+/// std::ostream prints 1e9 as "1e+09".
+inline std::string format_number(double v) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char text[32];
+  if (v == std::floor(v) && std::fabs(v) < 1e6) {  // 100000, not the shorter "1e5"
+    std::snprintf(text, sizeof text, "%.0f", v);
+    return text;
+  }
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, v);
+    if (std::strtod(text, nullptr) == v) break;
+  }
+  std::string s = text;
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::string exponent = s.substr(e + 1);
+  const bool negative = exponent[0] == '-';
+  if (exponent[0] == '+' || negative) exponent.erase(0, 1);
+  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  return s.substr(0, e + 1) + (negative ? "-" : "") + exponent;
+}
+
+/// The values a flag or key accepts: lo to hi, either end open or closed.
+struct Interval {
+  double lo;
+  double hi;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+  std::string text() const {
+    return (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (hi_open ? ")" : "]");
+  }
+};
+/// (lo, hi]: a duration, a period, a rate, where 0 means nothing.
+inline Interval above(double lo, double hi) { return {lo, hi, true, false}; }
+/// [lo, hi].
+inline Interval within(double lo, double hi) { return {lo, hi, false, false}; }
+
+/// Nothing, or std::invalid_argument "<what> must be in (lo, hi] <unit>, got <v>" (NaN is never
+/// inside). One wording for every tool; what names the flag and, where there is one, the key
+/// ("--lease-ms (lease_ms)").
+inline void require_in(const std::string& what, double v, const Interval& range, const std::string& unit = "") {
+  if (range.contains(v)) return;
+  throw std::invalid_argument(what + " must be in " + range.text() + (unit.empty() ? "" : " " + unit) + ", got " +
+                              format_number(v));
+}
+
+/// Nothing, or std::invalid_argument "<what> must be a whole number in [lo, hi], got <v>" (a
+/// count read as a double: -3 must not wrap around, 2.5 must not be truncated).
+inline void require_whole(const std::string& what, double v, double lo, double hi) {
+  if (v >= lo && v <= hi && v == std::floor(v)) return;
+  throw std::invalid_argument(what + " must be a whole number in " + within(lo, hi).text() + ", got " +
+                              format_number(v));
 }
 
 }  // namespace hqp::cli
