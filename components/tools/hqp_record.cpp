@@ -34,13 +34,17 @@ const char* kUsage =
 // A reader and its listener, kept alive together.
 struct Recording {
   virtual ~Recording() = default;
+  virtual uint64_t samples() const = 0;
 };
 template <class Msg>
 struct TypedRecording : Recording {
   TypedRecording(dds::Participant& p, RecordSink& sink, const std::string& base, const fdds::DataReaderQos& qos)
-      : listener(sink, base), reader(p, p.topic_name(base), qos, &listener,
-                                     eprosima::fastdds::dds::StatusMask::data_available()) {}
+      : listener(sink, base),
+        reader(p, p.topic_name(base), qos, &listener,
+               fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
+                                                  << fdds::StatusMask::liveliness_changed()) {}
   ~TypedRecording() override { reader.get()->set_listener(nullptr); }
+  uint64_t samples() const override { return listener.samples(); }
   TopicRecorder<Msg> listener;
   dds::Reader<Msg> reader;
 };
@@ -130,14 +134,18 @@ int run(int argc, char** argv) {
       }
       sink.flush();
     }
+    // Per topic ("robot_state 200, task_targets 0"): an empty topic is seen in the exit line.
+    std::string per_topic;
+    for (size_t i = 0; i < topics.size(); ++i)
+      per_topic += (i ? ", " : "") + topics[i] + " " + std::to_string(recordings[i]->samples());
     recordings.clear();  // no more callbacks into the sink
     sink.flush();
     const uint64_t n = sink.count();
     if (max_samples > 0 && n < max_samples && !shutdown_requested()) {
-      log::error("only ", n, " of ", max_samples, " sample(s) within ", duration_s, " s");
+      log::error("only ", n, " of ", max_samples, " sample(s) within ", duration_s, " s (", per_topic, ")");
       rc = 1;
     } else {
-      log::info("recorded ", n, " sample(s)");
+      log::info("recorded ", n, " sample(s) (", per_topic, ")");
     }
   } catch (const std::exception& e) {
     log::error(e.what());

@@ -2,6 +2,7 @@
 // system clock, s), "data" (hqp_dds/json.hpp)}, written by the DDS threads under a lock.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "hqp_dds/json.hpp"
+#include "hqp_dds/log.hpp"
 
 namespace hqp::tools {
 
@@ -34,7 +36,10 @@ class RecordSink {
   uint64_t count_ = 0;
 };
 
-// The listener of one topic: takes every sample and hands its JSON to the sink.
+// The listener of one topic: takes every sample and hands its JSON to the sink, and logs one
+// line when a writer of the topic comes, stops asserting its liveliness (killed: within its
+// lease) or goes, so that a recording with a gap says why. The reader's StatusMask must include
+// subscription_matched and liveliness_changed (hqp_record.cpp).
 template <class Msg>
 class TopicRecorder : public eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -42,14 +47,30 @@ class TopicRecorder : public eprosima::fastdds::dds::DataReaderListener {
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) sink_.write(topic_, dds::to_json(sample_));
+      if (info.valid_data) {
+        sink_.write(topic_, dds::to_json(sample_));
+        samples_.fetch_add(1, std::memory_order_relaxed);
+      }
     }
   }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    if (s.current_count_change > 0) log::info(topic_, ": writer matched (", s.current_count, " matched)");
+    else if (s.current_count_change < 0) log::warn(topic_, ": writer gone (", s.current_count, " matched)");
+  }
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
+    // A writer that leaves cleanly is unmatched at once (above); one killed is first not alive.
+    if (s.not_alive_count_change > 0)
+      log::warn(topic_, ": writer not alive, lost its liveliness (", s.alive_count, " alive)");
+  }
+  uint64_t samples() const { return samples_.load(std::memory_order_relaxed); }
 
  private:
   RecordSink& sink_;
   std::string topic_;
   Msg sample_;
+  std::atomic<uint64_t> samples_{0};
 };
 
 }  // namespace hqp::tools

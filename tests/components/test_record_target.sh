@@ -68,6 +68,21 @@ TGT_PID=$!
 kill -INT "$TGT_PID"; wait "$TGT_PID" || fail "hqp-target did not stop cleanly on SIGINT"
 grep -q '"values":\[0.1,0.2,0.3\]' "$WORK/late.jsonl" || fail "late target: $(cat "$WORK/late.jsonl")"
 
+# A recorder says when the writer of a topic comes and goes, and counts each topic at exit
+# (robot_state stops cleanly: its writer is unmatched at once, no lease to wait for).
+wait_line() {  # wait_line FILE TEXT: until TEXT is in FILE, 20 s at most
+  local end=$(($(date +%s) + 20))
+  until grep -qF -- "$2" "$1" 2> /dev/null; do [ "$(date +%s)" -lt "$end" ] || return 1; sleep 0.1; done
+}
+"$RECORD" "${DDS[@]}" --topics robot_state,solver_diagnostics --output "$WORK/gone.jsonl" --duration 30 \
+  2> "$WORK/record_gone.log" &
+GONE_PID=$!
+wait_line "$WORK/record_gone.log" "robot_state: writer matched (1 matched)" || fail "recorder: no 'writer matched' line"
+wait_line "$WORK/gone.jsonl" '"topic":"robot_state"' || fail "recorder: no robot_state sample"
 kill -INT "$RS_PID"; wait "$RS_PID" || fail "robot_state did not stop cleanly on SIGINT"
 grep -q "missed cycle(s)" "$WORK/robot_state.log" || fail "robot_state exit report"
+wait_line "$WORK/record_gone.log" "robot_state: writer gone (0 matched)" || fail "recorder: no 'writer gone' line"
+kill -INT "$GONE_PID"; wait "$GONE_PID" || fail "recorder did not stop cleanly on SIGINT"
+n=$(grep -c '"topic":"robot_state"' "$WORK/gone.jsonl")
+grep -qF "(robot_state $n, solver_diagnostics 0)" "$WORK/record_gone.log" || fail "recorder exit line: per-topic counts ($n states)"
 echo "hqp-record / hqp-target: all checks passed"
