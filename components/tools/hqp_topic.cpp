@@ -24,7 +24,8 @@ const char* kUsage =
     "        (default 10 s; 0 = wait forever)\n"
     "  hz TOPIC [--window N] [--samples N] [--timeout S]\n"
     "        print rate and jitter of the reception times every N samples (default 100);\n"
-    "        stop after --samples samples (default: never)\n"
+    "        stop after --samples samples (default 0: never); exit 1 if no sample within --timeout\n"
+    "        (default 10 s; 0 = wait forever)\n"
     "\n"
     "TOPIC: rt/NS/name (DDS name), /NS/name (ROS 2 name), or name (in --namespace).\n"
     "Ctrl-C stops any command.\n\n";

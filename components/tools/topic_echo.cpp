@@ -12,8 +12,12 @@ namespace hqp::tools {
 namespace fdds = eprosima::fastdds::dds;
 
 int topic_echo(const dds::DdsOptions& opts, CliArgs& args) {
-  const long count = static_cast<long>(args.number("-n", 0, "--count"));
+  const double count_value = args.number("-n", 0, "--count");
   const double timeout_s = args.number("--timeout", 10.0);
+  // A negative count printed forever, 2.5 printed 2, a negative timeout waited forever.
+  hqp::cli::require_whole("-n / --count", count_value, 0, 1e15);
+  hqp::cli::require_in("--timeout (0 = wait forever)", timeout_s, hqp::cli::within(0, 1e9), "s");
+  const long count = static_cast<long>(count_value);
   const auto pos = args.positionals();
   if (pos.size() != 1) throw std::invalid_argument("echo needs one TOPIC");
   const std::string topic = resolve_topic(pos[0], opts.ns);

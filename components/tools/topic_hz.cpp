@@ -43,9 +43,15 @@ double seconds(const fdds::SampleInfo& info) {
 }  // namespace
 
 int topic_hz(const dds::DdsOptions& opts, CliArgs& args) {
-  const size_t window = static_cast<size_t>(std::max(2.0, args.number("--window", 100)));
-  const size_t samples = static_cast<size_t>(std::max(0.0, args.number("--samples", 0)));
+  const double window_value = args.number("--window", 100);
+  const double samples_value = args.number("--samples", 0);
   const double timeout_s = args.number("--timeout", 10.0);
+  // Each was clamped without a word (--window 1 meant 2, --samples -3 never stopping).
+  hqp::cli::require_whole("--window", window_value, 2, 1e9);
+  hqp::cli::require_whole("--samples (0 = never stop)", samples_value, 0, 1e15);
+  hqp::cli::require_in("--timeout (0 = wait forever)", timeout_s, hqp::cli::within(0, 1e9), "s");
+  const auto window = static_cast<size_t>(window_value);
+  const auto samples = static_cast<size_t>(samples_value);
   const auto pos = args.positionals();
   if (pos.size() != 1) throw std::invalid_argument("hz needs one TOPIC");
   const std::string topic = resolve_topic(pos[0], opts.ns);

@@ -39,6 +39,8 @@ int topic_list(const dds::DdsOptions& opts, CliArgs& args) {
   const double duration = args.number("--duration", 2.0);
   const auto wait_for = args.value("--wait-for");
   const double timeout = args.number("--timeout", 10.0);
+  hqp::cli::require_in("--duration", duration, hqp::cli::within(0, 1e9), "s");
+  hqp::cli::require_in("--timeout", timeout, hqp::cli::within(0, 1e9), "s");
   const bool verbose = args.flag("-v", "--verbose");
   if (!args.positionals().empty()) throw std::invalid_argument("list takes no argument");
 

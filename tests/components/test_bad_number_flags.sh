@@ -51,6 +51,12 @@ check 2 --rate "must be in (0, 1e6] Hz, got 1e308" "$BIN/hqp-test-pub" --rate 1e
 check 2 --lease-ms "must be in (0, 1e9] ms, got -1" "$BIN/hqp-test-pub" --lease-ms -1
 check 2 --wait "must be in [0, 1e9] s, got -2" "$BIN/hqp-loop-bench" --wait -2
 check 2 --rate "must be in (0, 1e6] Hz, got 0" "$BIN/hqp-loop-bench" --rate 0
+# hqp-topic clamped these without a word (--window 1 meant 2, -n -3 and --samples -3 never stopped).
+check 2 --count "must be a whole number in [0, 1e15], got -3" "$BIN/hqp-topic" echo x -n -3
+check 2 --timeout "must be in [0, 1e9] s, got -1" "$BIN/hqp-topic" echo x --timeout -1
+check 2 --window "must be a whole number in [2, 1e9], got 1" "$BIN/hqp-topic" hz x --window 1
+check 2 --samples "must be a whole number in [0, 1e15], got 2.5" "$BIN/hqp-topic" hz x --samples 2.5
+check 2 --duration "must be in [0, 1e9] s, got -1" "$BIN/hqp-topic" list --duration -1
 check 1 --repeat x "$BIN/hqp-solve" --repeat x
 check 2 --repeat 5x "$BIN/hqp-bench" --repeat 5x
 check 2 --iterations x "$BIN/hqp-geometry-bench" --iterations x
