@@ -30,6 +30,10 @@ void set_level(CollisionConfig& cfg, const std::string& text) {
     if (*index < 0) throw std::invalid_argument("level index must be >= 0: " + text);
     cfg.level = *index;
     cfg.level_name.clear();
+  } else if (cli::parse_double(text)) {
+    // A number that is no int index ("1.5", "4294967296") would otherwise be a level name
+    // that no stack has.
+    throw std::invalid_argument("level index must be a whole number in [0, 2147483647]: " + text);
   } else {
     cfg.level = -1;
     cfg.level_name = text;
@@ -66,7 +70,8 @@ void load_collision_config(const std::string& path, CollisionConfig& cfg) {
     cfg.block_id = j.value("block_id", cfg.block_id);
     if (j.contains("level")) {
       // Either an index (2) or the name of a level of the solver's stack ("collision").
-      set_level(cfg, j["level"].is_number_integer() ? std::to_string(j["level"].get<int>())
+      // (As a long long: get<int> wrapped 4294967296 to level 0; set_level checks the range.)
+      set_level(cfg, j["level"].is_number_integer() ? std::to_string(j["level"].get<long long>())
                                                     : j["level"].get<std::string>());
     }
     cfg.damper.d_i = j.value("d_i", cfg.damper.d_i);
@@ -75,9 +80,11 @@ void load_collision_config(const std::string& path, CollisionConfig& cfg) {
     cfg.damper.d_inc = j.value("d_inc", cfg.damper.d_inc);
     if (j.contains("damper_rows")) set_damper_rows(cfg, j["damper_rows"].get<std::string>());
     if (j.contains("max_rows_per_pair")) {
-      if (!j["max_rows_per_pair"].is_number_integer())
-        throw std::invalid_argument("max_rows_per_pair must be an integer");
-      cfg.plane.max_rows_per_pair = j["max_rows_per_pair"].get<int>();
+      const long long rows = j["max_rows_per_pair"].is_number_integer() ? j["max_rows_per_pair"].get<long long>() : 0;
+      if (!j["max_rows_per_pair"].is_number_integer() || rows < 1 || rows > 1000)
+        throw std::invalid_argument("max_rows_per_pair must be a whole number in [1, 1000], got " +
+                                    j["max_rows_per_pair"].dump());
+      cfg.plane.max_rows_per_pair = static_cast<int>(rows);
     }
     cfg.deadline_ms = j.value("deadline_ms", cfg.deadline_ms);
     cfg.lease_ms = j.value("lease_ms", cfg.lease_ms);
@@ -106,10 +113,7 @@ void check_collision_config(const CollisionConfig& cfg) {
                                 "; a larger d_i needs \"d_inc\" / --d-inc set too)");
   }
   if (!(std::isfinite(p.xi) && p.xi > 0)) throw std::invalid_argument("xi must be > 0 (got " + number(p.xi) + ")");
-  if (cfg.plane.max_rows_per_pair < 1) {
-    throw std::invalid_argument("max_rows_per_pair must be >= 1 (got " + std::to_string(cfg.plane.max_rows_per_pair) +
-                                ")");
-  }
+  cli::require_whole("--max-rows-per-pair (max_rows_per_pair)", cfg.plane.max_rows_per_pair, 1, 1000);
   // QoS durations (converted to nanoseconds) and the run's length: a negative value was taken
   // (a negative duration ran until a signal, as 0 does).
   cli::require_in("--deadline-ms (deadline_ms)", cfg.deadline_ms, cli::above(0, 1e9), "ms");

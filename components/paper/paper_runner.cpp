@@ -60,6 +60,16 @@ std::vector<double> numbers(const json& v, size_t n, const std::string& file, co
   return out;
 }
 
+/// A whole number in [lo, hi] (a count, a step): read with get<int>, 2.5 became 2 and 1e30 was
+/// undefined.
+int wholeField(const json& v, int lo, int hi, const std::string& file, const std::string& where) {
+  if (!v.is_number()) fail(file, where, "expected a number, got " + v.dump());
+  const double d = v.get<double>();
+  if (!(d >= lo && d <= hi && d == std::floor(d)))
+    fail(file, where, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
+  return static_cast<int>(d);
+}
+
 void checkKeys(const json& obj, std::initializer_list<const char*> keys, const std::string& file,
                const std::string& where) {
   if (!obj.is_object()) fail(file, where, "expected an object");
@@ -95,17 +105,8 @@ bool startsWithAny(const std::string& s, const std::vector<std::string>& prefixe
   return false;
 }
 
-}  // namespace
-
-Scenario loadScenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+/// The scenario of a parsed file (loadScenario names the file in every error).
+Scenario scenarioFrom(const json& j, const std::string& path) {
   checkKeys(j, {"comment", "stack", "initial_posture", "steps", "control_period", "hand_task", "targets",
                 "self_collision"},
             path, "top level");
@@ -116,8 +117,7 @@ Scenario loadScenario(const std::string& path) {
   s.stack_file = (dir / j["stack"].get<std::string>()).lexically_normal().string();
   s.stack = controller::loadStackConfig(s.stack_file);
   if (j.contains("initial_posture")) s.initial_posture = j["initial_posture"].get<std::string>();
-  if (j.contains("steps")) s.steps = j["steps"].get<int>();
-  if (s.steps < 1) fail(path, "field 'steps'", "must be >= 1");
+  if (j.contains("steps")) s.steps = wholeField(j["steps"], 1, 100000000, path, "field 'steps'");
   if (j.contains("control_period")) {
     const double old_period = s.stack.control_period;
     s.stack.control_period = j["control_period"].get<double>();
@@ -136,7 +136,7 @@ Scenario loadScenario(const std::string& path) {
       checkKeys(t, {"comment", "step", "task", "position", "quaternion"}, path, where);
       TargetEvent e;
       if (!t.contains("step") || !t.contains("task")) fail(path, where, "needs 'step' and 'task'");
-      e.step = t["step"].get<int>();
+      e.step = wholeField(t["step"], 0, 100000000, path, where + " field 'step'");
       e.task = t["task"].get<std::string>();
       const bool pos = t.contains("position"), ori = t.contains("quaternion");
       if (!pos && !ori) fail(path, where, "needs 'position' and/or 'quaternion'");
@@ -176,12 +176,32 @@ Scenario loadScenario(const std::string& path) {
         fail(path, "self_collision field 'damper_rows'", "expected \"plane\" or \"witness\"");
       s.collision.plane_rows = rows == "plane";
     }
-    if (c.contains("max_rows_per_pair")) s.collision.plane.max_rows_per_pair = c["max_rows_per_pair"].get<int>();
-    if (s.collision.plane.max_rows_per_pair < 1)
-      fail(path, "self_collision field 'max_rows_per_pair'", "must be >= 1");
+    if (c.contains("max_rows_per_pair"))
+      s.collision.plane.max_rows_per_pair =
+          wholeField(c["max_rows_per_pair"], 1, 1000, path, "self_collision field 'max_rows_per_pair'");
     if (!(s.collision.params.d_s < s.collision.params.d_i)) fail(path, "self_collision", "needs d_s < d_i");
   }
   return s;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  // A field of the wrong type ("steps": "x") escaped as the JSON library's type_error,
+  // without the file's name.
+  try {
+    return scenarioFrom(j, path);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
 }
 
 RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {

@@ -47,8 +47,7 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
   cfg.rate_hz = args.number("--rate", cfg.rate_hz);
   cfg.command_timeout_ms = args.number("--command-timeout-ms", cfg.command_timeout_ms);
   cfg.command_max_age_ms = args.number("--command-max-age-ms", cfg.command_max_age_ms);
-  cfg.joint_states_decimation =
-      static_cast<int>(args.number("--joint-states-decimation", cfg.joint_states_decimation));
+  cfg.joint_states_decimation = args.integer("--joint-states-decimation", cfg.joint_states_decimation);
   cfg.deadline_ms = args.number("--deadline-ms", cfg.deadline_ms);
   cfg.lease_ms = args.number("--lease-ms", cfg.lease_ms);
   cfg.duration_s = args.number("--duration", cfg.duration_s);
@@ -71,7 +70,7 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
         << cfg.rate_hz << "), got " << cfg.command_max_age_ms;
     throw std::invalid_argument(why.str());
   }
-  if (cfg.joint_states_decimation < 0) throw std::invalid_argument("--joint-states-decimation must be >= 0");
+  hqp::cli::require_whole("--joint-states-decimation (joint_states_decimation)", cfg.joint_states_decimation, 0, 1e9);
   require_in("--deadline-ms (deadline_ms)", cfg.deadline_ms, above(0, 1e9), "ms");
   require_in("--lease-ms (lease_ms)", cfg.lease_ms, above(0, 1e9), "ms");
   require_in("--duration (duration_s), 0 until a signal,", cfg.duration_s, within(0, 1e9), "s");

@@ -1,5 +1,6 @@
 #include "robot_state_config.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -39,7 +40,14 @@ void load_robot_state_config(const std::string& path, RobotStateConfig& cfg) {
     cfg.rate_hz = j.value("rate_hz", cfg.rate_hz);
     cfg.command_timeout_ms = j.value("command_timeout_ms", cfg.command_timeout_ms);
     cfg.command_max_age_ms = j.value("command_max_age_ms", cfg.command_max_age_ms);
-    cfg.joint_states_decimation = j.value("joint_states_decimation", cfg.joint_states_decimation);
+    if (j.contains("joint_states_decimation")) {
+      // As a number first: read as an int, 2.5 became 2 and 1e30 was undefined.
+      const double d = j["joint_states_decimation"].get<double>();
+      if (!(d >= 0 && d <= 1e9 && d == std::floor(d)))
+        throw std::runtime_error(path + ": joint_states_decimation must be a whole number in [0, 1e9], got " +
+                                 j["joint_states_decimation"].dump());
+      cfg.joint_states_decimation = static_cast<int>(d);
+    }
     cfg.deadline_ms = j.value("deadline_ms", cfg.deadline_ms);
     cfg.lease_ms = j.value("lease_ms", cfg.lease_ms);
     cfg.duration_s = j.value("duration_s", cfg.duration_s);

@@ -200,7 +200,8 @@ void rememberActiveSets(detail::Workspace& ws) {
 
 }  // namespace
 
-HcodSolver::HcodSolver(const SolverOptions& options) : options_(options), ws_(std::make_unique<HcodWorkspace>()) {}
+HcodSolver::HcodSolver(const SolverOptions& options)
+    : options_(validOptions(options)), ws_(std::make_unique<HcodWorkspace>()) {}
 HcodSolver::~HcodSolver() = default;
 
 void HcodSolver::resize(const Problem& problem) { ws_->resize(problem); }

@@ -287,6 +287,15 @@ TEST(DamperBlock, ConfigKeysPickTheRows) {
   EXPECT_TRUE(cfg.plane_rows);
   EXPECT_THROW(c::load_collision_config(write(R"({"damper_rows": "planes"})"), cfg), std::runtime_error);
   EXPECT_THROW(c::load_collision_config(write(R"({"max_rows_per_pair": 2.5})"), cfg), std::runtime_error);
+  // An integer beyond int: get<int> wrapped 4294967297 to 1 (and 4294967296 as a level to 0).
+  try {
+    c::load_collision_config(write(R"({"max_rows_per_pair": 4294967297})"), cfg);
+    ADD_FAILURE() << "4294967297 rows per pair taken as " << cfg.plane.max_rows_per_pair;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_rows_per_pair must be a whole number in [1, 1000], got 4294967297"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(c::load_collision_config(write(R"({"level": 4294967296})"), cfg), std::runtime_error);
   cfg.urdf = "x.urdf";
   cfg.level = 0;
   cfg.plane.max_rows_per_pair = 0;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <thread>
 
 #include "child_process.hpp"
@@ -420,6 +421,11 @@ TEST(RobotState, BadArgumentsExitNonZero) {
   // A rate whose period rounds to 0 ns (found by fuzzing the config: rate_hz 1e308 stopped the
   // loop with "loop period must be > 0", exit 1, the key unnamed).
   expect_refused({"--rate", "1e308"}, "--rate (rate_hz) must be in (0, 100000] Hz, got 1e308");
+  // A decimation read as an int: 2.5 became 2 (the flag) and 1e30 was undefined (the file).
+  expect_refused({"--joint-states-decimation", "2.5"}, "--joint-states-decimation: expected an integer, got '2.5'");
+  const std::string config = dir + "/decimation.json";
+  std::ofstream(config) << R"({"joint_states_decimation": 1e30})";
+  expect_refused({"--config", config}, "decimation.json: joint_states_decimation must be a whole number in [0, 1e9], got 1e+30");
   hqp::test::ChildProcess missing({HQP_ROBOT_STATE_EXE, "--urdf", "/nonexistent.urdf", "--domain", "86"});
   status = missing.wait(10s);
   ASSERT_TRUE(status.has_value());

@@ -379,6 +379,47 @@ TEST(HcodRobustness, ZeroDampingMatchesUndampedReferences) {
   EXPECT_EQ(checked, 60);
 }
 
+
+// Options a solver cannot use are refused by every solver's constructor, with the parameter
+// named (a negative damping was taken as none and lost the equality fast path; a negative cap
+// meant the default; a NaN tolerance made every comparison false).
+TEST(HcodRobustness, UnusableOptionsAreRefusedByEverySolver) {
+  auto message = [](const SolverOptions& o, const std::string& method) {
+    try {
+      makeSolver(method, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  SolverOptions negative_damping;
+  negative_damping.damping = -0.1;
+  SolverOptions nan_tolerance;
+  nan_tolerance.feasibility_tolerance = std::nan("");
+  SolverOptions negative_cap;
+  negative_cap.max_iterations = -1;
+  SolverOptions inf_threshold;
+  inf_threshold.rank_threshold = std::numeric_limits<double>::infinity();
+  SolverOptions negative_multiplier_tolerance;
+  negative_multiplier_tolerance.multiplier_tolerance = -1e-9;
+  for (const char* method : {"hcod", "svd", "cod", "cascade"}) {
+    EXPECT_EQ(message(negative_damping, method), "SolverOptions::damping must be finite and >= 0, got -0.1") << method;
+    EXPECT_EQ(message(nan_tolerance, method), "SolverOptions::feasibility_tolerance must be finite and >= 0, got nan") << method;
+    EXPECT_EQ(message(negative_cap, method), "SolverOptions::max_iterations must be >= 0 (0: the default cap), got -1") << method;
+    EXPECT_NE(message(inf_threshold, method).find("rank_threshold"), std::string::npos) << method;
+    EXPECT_NE(message(negative_multiplier_tolerance, method).find("multiplier_tolerance"), std::string::npos) << method;
+    EXPECT_EQ(message(SolverOptions{}, method), "accepted") << method;
+  }
+  // setOptions keeps the solver's options when the new ones are refused.
+  HcodSolver hcod;
+  EXPECT_THROW(hcod.setOptions(negative_damping), std::invalid_argument);
+  EXPECT_EQ(hcod.options().damping, 0.0);
+  SolverOptions zero_tolerances;  // zeros are usable: exact comparisons
+  zero_tolerances.feasibility_tolerance = 0;
+  zero_tolerances.multiplier_tolerance = 0;
+  zero_tolerances.rank_threshold = 0;
+  EXPECT_NO_THROW(hcod.setOptions(zero_tolerances));
+}
 // ----------------------------------------------------- infeasible top level
 
 TEST(HcodRobustness, InfeasibleHighestLevelDegradesToLeastViolation) {

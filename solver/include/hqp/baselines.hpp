@@ -12,7 +12,7 @@ namespace hqp {
 /// Equality rows only (status Unsupported when a level holds an inequality row).
 class SvdRecursionSolver final : public HlspSolver {
  public:
-  explicit SvdRecursionSolver(const SolverOptions& options = {}) : options_(options) {}
+  explicit SvdRecursionSolver(const SolverOptions& options = {}) : options_(validOptions(options)) {}
   const Result& solve(const Problem& problem) override;
   const char* name() const override { return "svd"; }
 
@@ -25,7 +25,7 @@ class SvdRecursionSolver final : public HlspSolver {
 /// Equality rows only.
 class CodRecursionSolver final : public HlspSolver {
  public:
-  explicit CodRecursionSolver(const SolverOptions& options = {}) : options_(options) {}
+  explicit CodRecursionSolver(const SolverOptions& options = {}) : options_(validOptions(options)) {}
   const Result& solve(const Problem& problem) override;
   const char* name() const override { return "cod"; }
 
@@ -41,7 +41,7 @@ class CodRecursionSolver final : public HlspSolver {
 /// minimum-norm optimum. Independent of the HCOD code: tests use it as a reference.
 class CascadeSolver final : public HlspSolver {
  public:
-  explicit CascadeSolver(const SolverOptions& options = {}) : options_(options) {}
+  explicit CascadeSolver(const SolverOptions& options = {}) : options_(validOptions(options)) {}
   const Result& solve(const Problem& problem) override;
   const char* name() const override { return "cascade"; }
 

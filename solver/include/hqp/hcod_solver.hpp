@@ -26,7 +26,8 @@ class HcodSolver final : public HlspSolver {
   const char* name() const override { return "hcod"; }
 
   const SolverOptions& options() const { return options_; }
-  void setOptions(const SolverOptions& options) { options_ = options; }
+  /// std::invalid_argument (checkOptions) for options that cannot be used; the old ones are kept.
+  void setOptions(const SolverOptions& options) { options_ = validOptions(options); }
 
  private:
   SolverOptions options_;

@@ -1,6 +1,9 @@
 // Every parameter of the solvers in one place, with its default.
 #pragma once
 
+#include <optional>
+#include <string>
+
 namespace hqp {
 
 struct SolverOptions {
@@ -28,5 +31,15 @@ struct SolverOptions {
   /// active set and optimum when the problem layout is compatible.
   bool time_warm_start = true;
 };
+
+/// Empty when every parameter can be used, else what is wrong with the first one that cannot
+/// ("damping must be finite and >= 0, got -0.1"): tolerances, threshold and damping finite and
+/// >= 0, max_iterations >= 0.
+std::optional<std::string> checkOptions(const SolverOptions& options);
+
+/// options, or std::invalid_argument with checkOptions' message. Every solver's constructor
+/// takes its options through it: a negative damping was taken as none (and lost the equality
+/// fast path), a negative cap as the default, a NaN tolerance made every comparison false.
+const SolverOptions& validOptions(const SolverOptions& options);
 
 }  // namespace hqp

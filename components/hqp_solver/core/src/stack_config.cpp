@@ -66,6 +66,15 @@ double number(const json& obj, const char* key, double fallback, const Where& at
   return v->get<double>();
 }
 
+/// A whole number in [lo, hi] (a count): read as an int, 2.5 became 2 and 1e30 was undefined.
+int whole(const json& obj, const char* key, int fallback, int lo, int hi, const Where& at) {
+  const double v = number(obj, key, fallback, at);
+  if (!(v >= lo && v <= hi && v == std::floor(v)))
+    at.fail(key, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                     find(obj, key)->dump());
+  return static_cast<int>(v);
+}
+
 /// A key of `obj` not in `keys` is refused (a typo must not pass silently); `object` prefixes
 /// the field in the message ("solver.compute_multiplier").
 void onlyKeys(const json& obj, const std::string& object, std::initializer_list<const char*> keys, const Where& at) {
@@ -246,12 +255,10 @@ TaskConfig parseTask(const json& task, size_t index, Where at, const StackConfig
       t.block_id = text(task, "id", at, t.name.c_str());
       t.required = boolean(task, "required", false, at);
       t.deadline_s = number(task, "deadline_ms", stack.timing.block_deadline_s * 1e3, at) * 1e-3;
-      t.max_rows = static_cast<int>(number(task, "max_rows", 64, at));
-      if (!(t.deadline_s > 0)) at.fail("deadline_ms", "must be > 0");
+      if (!(t.deadline_s > 0 && t.deadline_s <= 1e6)) at.fail("deadline_ms", "must be in (0, 1e9]");
       // The controller sizes the solver for it when the stack is built, and the solver's
       // workspace grows with the square of the rows.
-      if (t.max_rows < 0 || t.max_rows > kMaxExternalRows)
-        at.fail("max_rows", "must be in [0, " + std::to_string(kMaxExternalRows) + "]");
+      t.max_rows = whole(task, "max_rows", 64, 0, kMaxExternalRows, at);
       break;
   }
   return t;
@@ -294,7 +301,9 @@ StackConfig parseStackConfig(const std::string& json_text, const std::string& or
     cfg.solver.compute_multipliers = boolean(*s, "compute_multipliers", false, at);
     cfg.solver.time_warm_start = boolean(*s, "time_warm_start", true, at);
     cfg.solver.damping = number(*s, "damping", 0.0, at);
-    cfg.solver.max_iterations = static_cast<int>(number(*s, "max_iterations", 0, at));
+    cfg.solver.max_iterations = whole(*s, "max_iterations", 0, 0, 1000000000, at);
+    // The solver's own check (a negative damping was taken as none), with the file named.
+    if (auto why = checkOptions(cfg.solver)) at.fail("solver", *why);
   }
   if (const json* t = find(root, "timing")) {
     onlyKeys(*t, "timing", {"mode", "sync_timeout_ms", "block_deadline_ms", "state_deadline_ms"}, at);
