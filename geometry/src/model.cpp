@@ -14,6 +14,13 @@
 namespace hqp::geometry {
 namespace {
 
+/// A number as a message shows it ("-2", not std::to_string's "-2.000000").
+std::string text(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
 void addMass(BodyMass& body, double mass, const Eigen::Vector3d& p_JC) {
   if (mass <= 0.0) return;
   const double total = body.mass + mass;
@@ -37,6 +44,10 @@ class Builder {
   void visit(const urdf::Link& link, int joint, const Eigen::Isometry3d& X_JL) {
     addFrame(link.name, FrameKind::kLink, joint, X_JL);
     if (link.inertial) {
+      // A negative mass was skipped without a word (the CoM then ignored the link).
+      if (!(link.inertial->mass >= 0.0))
+        throw std::runtime_error("URDF link '" + link.name + "': mass " + text(link.inertial->mass) +
+                                 " is negative");
       const Eigen::Vector3d p_JC = X_JL * toIsometry(link.inertial->origin).translation();
       addMass(joint < 0 ? model_.world_body : model_.bodies[joint], link.inertial->mass, p_JC);
     }
@@ -78,6 +89,11 @@ class Builder {
         if (j.q_min > j.q_max)
           throw std::runtime_error("URDF joint '" + uj.name + "': lower limit above upper limit");
       }
+      // 0 is read as "no velocity limit" (a placeholder in some URDFs); a negative one was
+      // too, without a word.
+      if (!(uj.limits->velocity >= 0.0))
+        throw std::runtime_error("URDF joint '" + uj.name + "': velocity limit " + text(uj.limits->velocity) +
+                                 " is negative (0 means none)");
       if (uj.limits->velocity > 0.0) j.v_max = uj.limits->velocity;
     }
     return pushJoint(std::move(j));

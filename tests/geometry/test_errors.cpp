@@ -49,6 +49,27 @@ TEST(Errors, PackageUrisResolveThroughSearchPath) {
   EXPECT_GT(c.bodies[0].hull_vertices, 10);
 }
 
+// Values that were skipped without a word: a negative mass (the CoM then ignored the link) and
+// a negative velocity limit (read as no limit, as 0 still is).
+TEST(Errors, NegativeMassAndVelocityLimitNameTheLinkAndJoint) {
+  const std::string dir = ::testing::TempDir();
+  auto urdf = [&](const std::string& name, const std::string& mass, const std::string& velocity) {
+    const std::string path = dir + "/" + name + ".urdf";
+    std::ofstream(path) << "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='" << mass
+                        << "'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link>"
+                        << "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+                        << "<limit lower='-1' upper='1' velocity='" << velocity << "' effort='1'/></joint></robot>";
+    return path;
+  };
+  EXPECT_EQ(messageOf([&] { loadModel(urdf("neg_mass", "-1", "1")); }), "URDF link 'b': mass -1 is negative");
+  EXPECT_EQ(messageOf([&] { loadModel(urdf("neg_vel", "1", "-2")); }),
+            "URDF joint 'j1': velocity limit -2 is negative (0 means none)");
+  const Model ok = loadModel(urdf("zero_vel", "0", "0"));  // both 0: allowed, no limit, no mass
+  EXPECT_GT(ok.joints.back().v_max, 1e100);
+  EXPECT_EQ(ok.total_mass, 0.0);
+  EXPECT_EQ(loadModel(urdf("good", "2.5", "3")).joints.back().v_max, 3.0);
+}
+
 TEST(Errors, UnknownNames) {
   const Model m = loadModel(test::dataDir() + "/planar_2link.urdf");
   EXPECT_NE(messageOf([&] { m.frameId("no_frame"); }).find("no_frame"), std::string::npos);

@@ -1,6 +1,8 @@
 // Stack file parsing and model checks: errors name the file, level, task and field.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "hqp_controller/controller.hpp"
 #include "talos_fixture.hpp"
 
@@ -53,6 +55,22 @@ TEST(StackConfig, UnknownFrameNamesTheFrame) {
   const std::string e = errorOf([&] { Controller c(cfg); });
   EXPECT_NE(e.find("level 'reach' task 'hand' field 'frame'"), std::string::npos) << e;
   EXPECT_NE(e.find("no_such_link"), std::string::npos) << e;
+}
+
+// A CoM task on a robot without mass: its rows were zero (a silent conflict of its level).
+TEST(StackConfig, ComTaskNeedsARobotWithMass) {
+  const std::string urdf = ::testing::TempDir() + "/massless.urdf";
+  std::ofstream(urdf) << "<robot name='m'><link name='a'/><link name='b'/><joint name='j1' type='revolute'>"
+                         "<parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+                         "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint></robot>";
+  auto cfg = talosConfig(R"([{"name": "balance", "tasks": [{"name": "com", "type": "com"}]}])");
+  cfg.urdf = urdf;
+  cfg.srdf.clear();
+  cfg.free_flyer = false;
+  const std::string e = errorOf([&] { Controller c(cfg); });
+  EXPECT_NE(e.find("level 'balance' task 'com' field 'type': a com task needs a robot with mass; " + urdf + " has none"),
+            std::string::npos)
+      << e;
 }
 
 TEST(StackConfig, UnknownJointNamesTheJoint) {

@@ -60,6 +60,9 @@ std::unique_ptr<Task> makeTask(const TaskConfig& c, const geometry::Model& model
       return std::make_unique<FrameTask>(c, it->second, model.nv);
     }
     case TaskType::kCom:
+      // A robot without mass has no centre of mass: the rows would be zero (the task silently
+      // a conflict of its level, its error never reduced).
+      if (!(model.total_mass > 0.0)) at.fail("type", "a com task needs a robot with mass; " + model.urdf_path + " has none");
       return std::make_unique<ComTask>(c);
     case TaskType::kPosture: {
       std::vector<JointRef> joints = selectJoints(model, c.joints, at);
