@@ -92,7 +92,7 @@ int run(int argc, char** argv) {
     geometry::CollisionModel collision = geometry::loadCollisionModel(model, cfg.urdf);
     const size_t all_pairs = collision.pairs.size();
     int removed = 0;
-    if (!cfg.srdf.empty()) removed = geometry::removeDisabledPairs(collision, geometry::loadSrdf(cfg.srdf));
+    if (!cfg.srdf.empty()) removed = geometry::removeDisabledPairs(model, collision, geometry::loadSrdf(cfg.srdf));
     int obstacles = 0;
     if (!cfg.obstacles.empty()) obstacles = geometry::loadObstacles(collision, cfg.obstacles);
     log::info("model ", model.name, ": nv ", model.nv, ", ", collision.bodies.size(), " bodies, ",

@@ -255,7 +255,7 @@ RunOutput runScenario(const Scenario& scenario, const RunOptions& options) {
     for (size_t i = 0; i < c.externals().size(); ++i)
       if (c.externals()[i].task == scenario.collision.task) slot = static_cast<int>(i);
     coll = std::make_unique<geometry::CollisionModel>(geometry::loadCollisionModel(model, cfg.urdf));
-    geometry::removeDisabledPairs(*coll, srdf);
+    geometry::removeDisabledPairs(model, *coll, srdf);
     auto excluded = [&](const geometry::CollisionPair& p) {
       const auto& a = coll->bodies[static_cast<size_t>(p.first)];
       const auto& b = coll->bodies[static_cast<size_t>(p.second)];

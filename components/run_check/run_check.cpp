@@ -12,7 +12,7 @@ namespace {
 geometry::CollisionModel loadCollision(const geometry::Model& model, const std::string& urdf, const std::string& srdf,
                                        const std::string& obstacles) {
   geometry::CollisionModel c = geometry::loadCollisionModel(model, urdf);
-  if (!srdf.empty()) geometry::removeDisabledPairs(c, geometry::loadSrdf(srdf));
+  if (!srdf.empty()) geometry::removeDisabledPairs(model, c, geometry::loadSrdf(srdf));
   if (!obstacles.empty()) geometry::loadObstacles(c, obstacles);
   return c;
 }

@@ -60,7 +60,7 @@ void bench(const std::string& label, const std::string& urdf, const std::string&
            const std::vector<std::string>& task_frames, const char* posture, int iterations) {
   const Model m = loadModel(urdf, {free_flyer});
   CollisionModel c = loadCollisionModel(m, urdf, g_collision_options);
-  removeDisabledPairs(c, loadSrdf(srdf));
+  removeDisabledPairs(m, c, loadSrdf(srdf));
   const Srdf s = loadSrdf(srdf);
   Data d(m);
   CollisionData cd(m, c);
@@ -149,7 +149,7 @@ void profile(const std::string& urdf, const std::string& srdf, const char* postu
   const Model m = loadModel(urdf, {true});
   CollisionModel c = loadCollisionModel(m, urdf, g_collision_options);
   const Srdf s = loadSrdf(srdf);
-  removeDisabledPairs(c, s);
+  removeDisabledPairs(m, c, s);
   Data d(m);
   CollisionData cd(m, c);
   if (g_tolerance > 0) cd.request.distance_tolerance = g_tolerance;

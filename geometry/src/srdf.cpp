@@ -19,6 +19,7 @@ Srdf loadSrdf(const std::string& srdf_path) {
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw std::runtime_error("malformed SRDF file '" + srdf_path + "': no <robot> element");
   Srdf srdf;
+  srdf.file = srdf_path;
   for (auto* e = robot->FirstChildElement("disable_collisions"); e; e = e->NextSiblingElement("disable_collisions")) {
     const char* l1 = e->Attribute("link1");
     const char* l2 = e->Attribute("link2");
@@ -47,7 +48,22 @@ Srdf loadSrdf(const std::string& srdf_path) {
   return srdf;
 }
 
-int removeDisabledPairs(CollisionModel& collision, const Srdf& srdf) {
+int removeDisabledPairs(const Model& model, CollisionModel& collision, const Srdf& srdf) {
+  auto isLink = [&](const std::string& name) {
+    const auto it = model.frame_index.find(name);
+    return it != model.frame_index.end() && model.frames[static_cast<size_t>(it->second)].kind == FrameKind::kLink;
+  };
+  std::set<std::string> unknown;
+  std::string first;
+  for (const auto& [a, b] : srdf.disabled_pairs)
+    for (const std::string* l : {&a, &b})
+      if (!isLink(*l) && unknown.insert(*l).second && unknown.size() == 1) first = *l;
+  if (!unknown.empty())
+    throw std::runtime_error("SRDF file '" + srdf.file + "': disable_collisions names link '" + first + "'" +
+                             (unknown.size() > 1 ? " (and " + std::to_string(unknown.size() - 1) + " other links)"
+                                                 : std::string()) +
+                             " that robot '" + model.name + "' (" + model.urdf_path +
+                             ") does not have: an SRDF of another robot?");
   std::set<std::pair<std::string, std::string>> disabled;
   for (const auto& [a, b] : srdf.disabled_pairs) {
     disabled.emplace(a, b);

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     int total_pairs = static_cast<int>(c.pairs.size());
     if (!srdf_path.empty()) {
       srdf = loadSrdf(srdf_path);
-      removeDisabledPairs(c, srdf);
+      removeDisabledPairs(m, c, srdf);
     }
     if (!obstacles.empty()) loadObstacles(c, obstacles);
     json out;

@@ -168,7 +168,7 @@ TEST(Collision, BlockRowsMatchGeometryForTheState) {
                "--d-i", "0.05", "--d-s", "0.005", "--xi", "0.8", "--d-inc", "0.1", "--obstacles", obstacles});
 
   geo::CollisionModel cm = geo::loadCollisionModel(model, urdf);
-  geo::removeDisabledPairs(cm, srdf);
+  geo::removeDisabledPairs(model, cm, srdf);
   geo::loadObstacles(cm, obstacles);
   const auto expected = expected_rows(model, cm, q, d_i, d_s, xi, d_inc);
   ASSERT_GT(expected.size(), 0u) << "the test posture has no pair within d_i";
@@ -207,7 +207,7 @@ TEST(Collision, PublishesAnEmptyBlockWhenNothingIsInRange) {
   const geo::Model model = geo::loadModel(urdf, {false});
   const Eigen::VectorXd q = geo::groupStateConfiguration(model, geo::loadSrdf(kRobots + "/panda/panda.srdf"), "default");
   geo::CollisionModel cm = geo::loadCollisionModel(model, urdf);
-  geo::removeDisabledPairs(cm, geo::loadSrdf(kRobots + "/panda/panda.srdf"));
+  geo::removeDisabledPairs(model, cm, geo::loadSrdf(kRobots + "/panda/panda.srdf"));
   hqp::components::CollisionConfig cfg;  // the file's damper settings, as the process reads them
   hqp::components::load_collision_config(std::string(HQP_COMPONENTS_CONFIG_DIR) + "/collision_panda.json", cfg);
   ASSERT_EQ(expected_rows(model, cm, q, cfg.damper.d_i, cfg.damper.d_s, cfg.damper.xi, cfg.damper.d_inc, false).size(), 0u)

@@ -38,7 +38,7 @@ struct Talos {
         srdf(geo::loadSrdf(kTalos + "talos.srdf")),
         collision(geo::loadCollisionModel(model, kTalos + "talos_reduced.urdf")),
         layout(model) {
-    geo::removeDisabledPairs(collision, srdf);
+    geo::removeDisabledPairs(model, collision, srdf);
     q0 = geo::groupStateConfiguration(model, srdf, "half_sitting");
   }
   // half_sitting with the left arm brought toward the torso by `s` (0..1) and the head turned.

@@ -22,7 +22,7 @@ TEST(DistanceRobots, JacobiansMatchFiniteDifferences) {
     o.free_flyer = files.free_flyer;
     const Model m = loadModel(files.urdf, o);
     CollisionModel c = loadCollisionModel(m, files.urdf);
-    removeDisabledPairs(c, loadSrdf(files.srdf));
+    removeDisabledPairs(m, c, loadSrdf(files.srdf));
     Data d(m);
     CollisionData cd(m, c);
     PairDistance plus, minus;
@@ -74,7 +74,7 @@ Loaded loadRobot(const test::RobotFiles& files, double hull_tolerance) {
   CollisionOptions co;
   co.hull_tolerance = hull_tolerance;
   r.c = loadCollisionModel(r.m, files.urdf, co);
-  removeDisabledPairs(r.c, loadSrdf(files.srdf));
+  removeDisabledPairs(r.m, r.c, loadSrdf(files.srdf));
   return r;
 }
 /// One shipped robot ready for distance queries: model, collision model, their data, and one

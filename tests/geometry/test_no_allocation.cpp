@@ -40,7 +40,7 @@ TEST(NoAllocation, SelfCollisionPassWithoutPenetration) {
   const Model m = loadModel(dir + "talos_reduced.urdf", {true});
   CollisionModel c = loadCollisionModel(m, dir + "talos_reduced.urdf");
   const Srdf srdf = loadSrdf(dir + "talos.srdf");
-  removeDisabledPairs(c, srdf);
+  removeDisabledPairs(m, c, srdf);
   Data d(m);
   CollisionData cd(m, c);
   forwardKinematics(m, d, groupStateConfiguration(m, srdf, "half_sitting"));
@@ -75,7 +75,7 @@ TEST(NoAllocation, SelfCollisionPassWithPenetration) {
   const std::string dir = test::robotsDir() + "/talos/";
   const Model m = loadModel(dir + "talos_reduced.urdf", {true});
   CollisionModel c = loadCollisionModel(m, dir + "talos_reduced.urdf");
-  removeDisabledPairs(c, loadSrdf(dir + "talos.srdf"));
+  removeDisabledPairs(m, c, loadSrdf(dir + "talos.srdf"));
   Data d(m);
   CollisionData cd(m, c);
   std::vector<Eigen::VectorXd> postures;

@@ -19,7 +19,7 @@ TEST(Srdf, TalosEnabledPairs) {
   EXPECT_EQ(c.pairs.size(), 1326u);
   const Srdf srdf = loadSrdf(dir + "talos.srdf");
   EXPECT_EQ(srdf.disabled_pairs.size(), 459u);
-  EXPECT_EQ(removeDisabledPairs(c, srdf), 433);
+  EXPECT_EQ(removeDisabledPairs(m, c, srdf), 433);
   EXPECT_EQ(c.pairs.size(), 893u);
   int mirrored = 0, meshes = 0, cylinders = 0, boxes = 0;
   for (const auto& b : c.bodies) {
@@ -55,8 +55,30 @@ TEST(Srdf, PandaPairsAndCapsules) {
   for (const auto& b : c.bodies) capsules += b.shape.type == ShapeType::kCapsule;
   EXPECT_GT(capsules, 5);
   const size_t before = c.pairs.size();
-  EXPECT_GT(removeDisabledPairs(c, loadSrdf(dir + "panda.srdf")), 0);
+  EXPECT_GT(removeDisabledPairs(m, c, loadSrdf(dir + "panda.srdf")), 0);
   EXPECT_LT(c.pairs.size(), before);
+}
+
+// Another robot's SRDF (Panda's with TALOS) removed no pair before: TALOS's adjacent links, in
+// contact by design, all became collision rows. Refused, naming the file, a link and the robot.
+TEST(Srdf, AnotherRobotsSrdfIsRefused) {
+  const std::string talos = test::robotsDir() + "/talos/talos_reduced.urdf";
+  const std::string panda_srdf = test::robotsDir() + "/panda/panda.srdf";
+  const Model m = loadModel(talos, {true});
+  CollisionModel c = loadCollisionModel(m, talos);
+  const size_t before = c.pairs.size();
+  std::string message;
+  try {
+    removeDisabledPairs(m, c, loadSrdf(panda_srdf));
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("SRDF file '" + panda_srdf + "': disable_collisions names link 'panda_"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("that robot '" + m.name + "'"), std::string::npos) << message;
+  EXPECT_NE(message.find("(and 10 other links)"), std::string::npos) << message;  // 11 distinct links
+  EXPECT_NE(message.find("an SRDF of another robot?"), std::string::npos) << message;
+  EXPECT_EQ(c.pairs.size(), before);
 }
 
 TEST(Meshes, MirroredHullIsValidAndContainsAllVertices) {

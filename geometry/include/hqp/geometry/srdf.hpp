@@ -17,6 +17,7 @@ struct GroupState {
 };
 
 struct Srdf {
+  std::string file;                                                  ///< as given to loadSrdf
   std::vector<std::pair<std::string, std::string>> disabled_pairs;  ///< link names
   std::vector<GroupState> group_states;
 };
@@ -25,8 +26,10 @@ struct Srdf {
 Srdf loadSrdf(const std::string& srdf_path);
 
 /// Removes the self pairs whose links are disabled in the SRDF (either order). Returns the
-/// number of pairs removed.
-int removeDisabledPairs(CollisionModel& collision, const Srdf& srdf);
+/// number of pairs removed. Throws std::runtime_error when a disabled pair names a link the
+/// model does not have (an SRDF of another robot: none of its pairs would be removed, and the
+/// adjacent links, in contact by design, would become collision rows).
+int removeDisabledPairs(const Model& model, CollisionModel& collision, const Srdf& srdf);
 
 /// Configuration of a named group_state: neutral configuration with the state's values set.
 /// `root_joint` (7 values, xyz + quaternion x y z w) sets the free-flyer and is ignored when the
