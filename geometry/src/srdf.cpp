@@ -3,6 +3,8 @@
 
 #include <tinyxml2.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -38,9 +40,18 @@ Srdf loadSrdf(const std::string& srdf_path) {
       if (!name || !value)
         throw std::runtime_error("SRDF file '" + srdf_path + "': group_state '" + gs.name +
                                  "' has a joint without name/value");
+      // Every token a number (">>" stopped at "1.5abc" with 1.5, and read "abc" as no value).
       std::istringstream in(value);
       std::vector<double> values;
-      for (double x; in >> x;) values.push_back(x);
+      for (std::string token; in >> token;) {
+        char* end = nullptr;
+        const double x = std::strtod(token.c_str(), &end);
+        if (end != token.c_str() + token.size() || !std::isfinite(x))
+          throw std::runtime_error("SRDF file '" + srdf_path + "': group_state '" + gs.name + "' joint '" + name +
+                                   "': value '" + value + "' is not a list of numbers (line " +
+                                   std::to_string(j->GetLineNum()) + ")");
+        values.push_back(x);
+      }
       gs.joints.emplace_back(name, std::move(values));
     }
     srdf.group_states.push_back(std::move(gs));

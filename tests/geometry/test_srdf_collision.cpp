@@ -1,6 +1,8 @@
 // SRDF filtering, collision bodies of the shipped robots, mirrored meshes, iCub up-axis.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "hqp/geometry/collision_model.hpp"
 #include "hqp/geometry/convex_hull.hpp"
 #include "hqp/geometry/kinematics.hpp"
@@ -45,6 +47,22 @@ TEST(Srdf, GroupStates) {
   EXPECT_THROW(groupStateConfiguration(m, srdf, "no_such_state"), std::out_of_range);
   const Model fixed = loadModel(dir + "talos_reduced.urdf");  // no free-flyer: root_joint ignored
   EXPECT_EQ(groupStateConfiguration(fixed, srdf, "half_sitting").size(), fixed.nq);
+  // A value that is not a number: "1.5abc" was read as 1.5, "abc" as no value.
+  for (const char* bad : {"1.5abc", "abc", "0.1 nan"}) {
+    const std::string path = ::testing::TempDir() + "/bad_value.srdf";
+    std::ofstream(path) << "<robot name='talos'><group_state name='s' group='g'><joint name='leg_left_4_joint' value='"
+                        << bad << "'/></group_state></robot>";
+    std::string message;
+    try {
+      loadSrdf(path);
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+    EXPECT_NE(message.find("group_state 's' joint 'leg_left_4_joint': value '" + std::string(bad) +
+                           "' is not a list of numbers (line 1)"),
+              std::string::npos)
+        << bad << ": " << message;
+  }
 }
 
 TEST(Srdf, PandaPairsAndCapsules) {
