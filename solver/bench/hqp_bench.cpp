@@ -22,6 +22,7 @@
 #include "hqp/baselines.hpp"
 #include "hqp/hcod_solver.hpp"
 #include "hqp/hlsp_json.hpp"
+#include "machine_reference.hpp"
 
 namespace {
 
@@ -35,7 +36,9 @@ const char* kUsage = R"(usage: hqp-bench [options]
 
 Times the HCOD solver and the baselines on the benchmark cases of issue 2, on
 one core pinned with sched_setaffinity, and prints median and p99 per case
-and method, then one line per target of the issue (PASS/MISS).
+and method, then one line per target of the issue (PASS/MISS), and with the 36x6
+stack a machine reference: Eigen's HouseholderQR and PartialPivLU of the same
+stacked 36 x 36 matrix, timed in this binary (what the processor gives).
 
 Before anything is timed, every HCOD configuration is run on every problem and
 must return status optimal with violation vectors equal to the cascade's,
@@ -780,6 +783,18 @@ int main(int argc, char** argv) {
                     "clean: %.1fx (%.2f / %.2f)\n",
                     s->median / h->median, s->median, h->median, s->clean_median / h->clean_median, s->clean_median,
                     h->clean_median);
+    // What the processor gives: Eigen's dense factorisations of the same stacked matrix.
+    if (const Measurement* h = find(ms, "paper-36x6", "hcod-cold"))
+      for (const auto& c : cases)
+        if (c.name == "paper-36x6") {
+          const int repeat = cfg.repeat > 0 ? cfg.repeat : 2000;
+          const hqp::bench::DenseReference ref = hqp::bench::denseReference(c.problems.front(), repeat, cfg.max_seconds);
+          std::printf("\nMachine reference, the 36x6 stack's stacked J (%d x %d), Eigen in this build (medians of %d): "
+                      "HouseholderQR of J^T (the LQ the HCOD computes) %.2f us, PartialPivLU of J %.2f us; "
+                      "the whole HCOD solve %.2f us (%.2fx the QR's time)\n",
+                      ref.rows, ref.cols, ref.samples, ref.householder_qr_us, ref.partial_piv_lu_us, h->median,
+                      h->median / ref.householder_qr_us);
+        }
   }
   return mismatches > 0 ? 1 : 0;
 }

@@ -31,3 +31,11 @@ endforeach()
 add_test(NAME hqp_certify_bad_input COMMAND hqp-certify ${HQP_TEST_DATA_DIR}/bad_inputs/lb_greater_than_ub.json)
 set_tests_properties(hqp_certify_bad_input PROPERTIES
   PASS_REGULAR_EXPRESSION "problem at line 1: level 1 \\(\"target\"\\), row 1, field \"lb\": lb = 3 is greater than ub = 1")
+
+# hqp-bench runs its 36x6 case end to end (verification against the cascade, timing, targets)
+# and prints the machine reference beside it: a smoke test of the benchmark command, not a
+# timing (every figure it prints is left unchecked).
+add_test(NAME hqp_bench_paper_36x6
+         COMMAND hqp-bench --filter =paper-36x6 --methods hcod-cold,svd --repeat 20 --max-seconds 0.05)
+set_tests_properties(hqp_bench_paper_36x6 PROPERTIES
+  PASS_REGULAR_EXPRESSION "all agree.*SVD/HCOD speed-up on the 36x6 stack.*Machine reference, the 36x6 stack's stacked J \\(36 x 36\\)")
