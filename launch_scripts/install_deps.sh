@@ -2,7 +2,13 @@
 # Installs every Debian 12 package the whole project needs (build, tests, demo).
 # Safe to run twice: apt-get only installs what is missing, and the package
 # index is refreshed only when a package is actually missing.
+# usage: launch_scripts/install_deps.sh   (no arguments; as root, or with sudo)
 set -euo pipefail
+case ${1:-} in
+  "") ;;
+  -h|--help) sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) echo "install_deps.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+esac
 
 PACKAGES=(
   build-essential cmake pkg-config git
