@@ -77,6 +77,23 @@ TEST_F(Fixture, BadBlocksAreRejectedWithAReasonLoggedOncePerKind) {
   EXPECT_EQ(cycle.input.slots[1]->state_seq, 6u);
 }
 
+// A producer that puts a counter in its id (a new unlisted id per sample) logged one line per
+// sample and grew the set of logged rejections without bound: the log stops at 256 kinds, with
+// one line that says so, while each cycle still lists the rejections.
+TEST_F(Fixture, RejectionLogIsBoundedForIdsThatNeverRepeat) {
+  for (int i = 0; i < 1000; ++i) {
+    ExternalBlock b = block("stranger_" + std::to_string(i), n(), 1);
+    b.level = 0;
+    EXPECT_NE(tracker.offer(b, 0.001 * i).find("not in the stack"), std::string::npos);
+  }
+  EXPECT_EQ(count("' rejected: "), 256);
+  EXPECT_EQ(count("further ones are not logged"), 1);
+  EXPECT_EQ(logs.size(), 257u);
+  tracker.select(1.0, TimingMode::kLatest, 1, cycle);
+  EXPECT_FALSE(cycle.rejected.empty()) << "the newest rejections stay in the diagnostics";
+  EXPECT_LE(cycle.rejected.size(), 25u) << "rejected unlisted ids are forgotten after the block deadline (20 ms)";
+}
+
 TEST_F(Fixture, TheStackDecidesTheLevel) {
   ExternalBlock wrong = block("self_collision", n(), 1);
   wrong.level_name = "rest";

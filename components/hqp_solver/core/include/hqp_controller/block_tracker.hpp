@@ -87,7 +87,9 @@ class BlockTracker {
   std::vector<Slot> slots_;
   std::map<std::string, int> slot_of_id_;
   std::map<std::string, Extra> extras_;  // unlisted ids (kept only with as_published or rejected)
-  std::set<std::string> logged_;         // "id\nkind" already logged
+  static constexpr std::size_t kMaxLoggedRejections = 256;
+  std::set<std::string> logged_;         // "id\nkind" already logged, at most kMaxLoggedRejections
+  bool logged_full_ = false;             // the bound was reached (said once)
   double unlisted_deadline_s_;
 };
 
