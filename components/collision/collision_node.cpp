@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "hqp_dds/log.hpp"
+#include "hqp_dds/log_once.hpp"
 
 namespace hqp::components {
 
@@ -60,7 +61,7 @@ void CollisionNode::on_requested_deadline_missed(fdds::DataReader*, const fdds::
 void CollisionNode::work() {
   msg::RobotState state;
   msg::ConstraintBlock block;
-  std::set<std::string> logged_reasons;
+  log::LogOnce logged_reasons{"ignored states"};
   bool first = true;
   for (;;) {
     {
@@ -84,7 +85,7 @@ void CollisionNode::work() {
     if (!ok) {
       std::lock_guard<std::mutex> lock(mutex_);
       ++stats_.refused;
-      if (logged_reasons.insert(why).second) log::warn("state seq ", state.seq(), " ignored: ", why);
+      if (logged_reasons.first(why)) log::warn("state seq ", state.seq(), " ignored: ", why);
       continue;
     }
     writer_.write(block);

@@ -25,7 +25,7 @@ void CommandInput::on_data_available(fdds::DataReader* reader) {
     if (!command_to_velocity(sample_, layout_, v_, &reason)) {
       ++rejected_;
       // Once per distinct reason: a misconfigured solver at 1 kHz must not flood the log.
-      if (logged_reasons_.insert(reason).second) {
+      if (logged_reasons_.first(reason)) {
         log::warn("command seq ", sample_.seq(), " ignored: ", reason,
                   " (further commands refused for this reason are not logged)");
       }

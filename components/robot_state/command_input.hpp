@@ -8,11 +8,11 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
-#include <set>
 #include <string>
 
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
+#include "hqp_dds/log_once.hpp"
 #include "hqp_dds/types.hpp"
 #include "state_layout.hpp"
 
@@ -47,7 +47,7 @@ class CommandInput : public eprosima::fastdds::dds::DataReaderListener {
   // DDS thread only:
   hqp::msg::JointVelocityCommand sample_;
   Eigen::VectorXd v_;
-  std::set<std::string> logged_reasons_;
+  log::LogOnce logged_reasons_{"ignored commands"};
   std::atomic<uint64_t> accepted_{0}, rejected_{0};
 };
 

@@ -9,6 +9,7 @@
 
 #include "hqp_cli/parse.hpp"
 #include "hqp_dds/json.hpp"
+#include "hqp_dds/log_once.hpp"
 #include "hqp_dds/participant.hpp"
 #include "hqp_dds/qos.hpp"
 #include "hqp_dds/realtime.hpp"
@@ -86,6 +87,23 @@ TEST(Cli, NumbersSpanTheWholeTextAndAreFinite) {
     EXPECT_STREQ(e.what(), "--margin: expected a number, got 'x'");
   }
   EXPECT_THROW(integer_arg("--steps", "1.5"), std::invalid_argument);
+}
+
+// A reason per key, logged once; bounded for keys built from wire data that never repeat.
+TEST(LogOnce, EachKeyOnceAndAtMostTheBound) {
+  hqp::log::LogOnce once("ignored commands", 3);
+  EXPECT_TRUE(once.first("a"));
+  EXPECT_FALSE(once.first("a"));
+  EXPECT_TRUE(once.first("b"));
+  EXPECT_TRUE(once.first("c"));
+  testing::internal::CaptureStderr();
+  EXPECT_FALSE(once.first("d")) << "past the bound";
+  EXPECT_FALSE(once.first("e"));
+  const std::string said = testing::internal::GetCapturedStderr();
+  EXPECT_NE(said.find("more than 3 distinct reasons for ignored commands: further reasons are not logged"),
+            std::string::npos) << said;
+  EXPECT_EQ(said.find("more than", said.find("more than") + 1), std::string::npos) << "said once: " << said;
+  EXPECT_FALSE(once.first("a")) << "a key seen before stays seen";
 }
 
 TEST(Cli, RangesAreCheckedWithOneWording) {

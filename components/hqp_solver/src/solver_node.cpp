@@ -62,13 +62,15 @@ SolverNode::~SolverNode() {
 }
 
 void SolverNode::logOnce(const std::string& key, const std::string& line) {
-  if (logged_.insert(key).second) log::warn(line);
+  if (logged_.first(key)) log::warn(line);
 }
 
 void SolverNode::drainBlocks() {
   fdds::SampleInfo info;
   while (block_reader_.take(block_msg_, &info)) {
-    ids_of_writer_[info.publication_handle].insert(block_msg_.id());
+    // Only the stack's ids: an unlisted one is rejected or, as published, forgotten after the
+    // block deadline, and a producer that puts a counter in its id would grow the set forever.
+    if (tracker_.listed(block_msg_.id())) ids_of_writer_[info.publication_handle].insert(block_msg_.id());
     fromWire(block_msg_, scratch_);
     tracker_.offer(scratch_, now());
   }

@@ -14,6 +14,7 @@
 #include "hqp_controller/block_tracker.hpp"
 #include "hqp_controller/controller.hpp"
 #include "hqp_dds/endpoints.hpp"
+#include "hqp_dds/log_once.hpp"
 #include "hqp_dds/qos.hpp"
 #include "cycle_timing.hpp"
 
@@ -74,7 +75,7 @@ class SolverNode {
   CycleTiming timing_;  // per-phase histograms, logged once at exit
 
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::set<std::string>> ids_of_writer_;
-  std::set<std::string> logged_;
+  log::LogOnce logged_{"ignored states and targets"};
   bool state_ok_logged_ = false;
   bool holding_ = false;
 };

@@ -41,6 +41,8 @@ class BlockTracker {
   std::string offer(ExternalBlock& block, double now);
   // Liveliness lost for the writer of these ids (or of all, with an empty list).
   void producerLost(const std::vector<std::string>& ids);
+  // Whether a task of the stack lists this block id.
+  bool listed(const std::string& id) const { return slot_of_id_.count(id) != 0; }
 
   // Synchronous mode: every listed slot has a sample (accepted or not) computed from `seq` or
   // later, or was declared lost.
