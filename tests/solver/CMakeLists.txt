@@ -39,3 +39,9 @@ add_test(NAME hqp_bench_paper_36x6
          COMMAND hqp-bench --filter =paper-36x6 --methods hcod-cold,svd --repeat 20 --max-seconds 0.05)
 set_tests_properties(hqp_bench_paper_36x6 PROPERTIES
   PASS_REGULAR_EXPRESSION "all agree.*SVD/HCOD speed-up on the 36x6 stack.*Machine reference, the 36x6 stack's stacked J \\(36 x 36\\)")
+
+# An empty range of problems checked nothing and still reported "0 problems ..." with exit 0.
+add_test(NAME hqp_certify_empty_range
+         COMMAND hqp-certify --from 400 ${HQP_TEST_DATA_DIR}/hlsp_examples/collision.jsonl)
+set_tests_properties(hqp_certify_empty_range PROPERTIES
+  PASS_REGULAR_EXPRESSION "no problem in --from 400 \\.\\. the end \\(the file has 10\\)")

@@ -137,6 +137,12 @@ int main(int argc, char** argv) {
     }
   }
   const int end = to < 0 ? static_cast<int>(entries.size()) : std::min(to, static_cast<int>(entries.size()));
+  // An empty range checked nothing and still printed "0 problems: ... 0" with exit 0.
+  if (from >= end) {
+    std::fprintf(stderr, "hqp-certify: %s: no problem in --from %d .. %s (the file has %zu)\n", file.c_str(), from,
+                 to < 0 ? "the end" : ("--to " + std::to_string(to)).c_str(), entries.size());
+    return 2;
+  }
   std::printf("hqp-certify: %s, problems %d..%d of %zu\n", file.c_str(), from, end - 1, entries.size());
 
   SolverOptions cold_options;
