@@ -123,7 +123,9 @@ int main(int argc, char** argv) {
     long diags = 0, holds = 0, not_optimal = 0, rejected = 0;
     Json last_diag;
 
+    int line_number = 0;
     for (std::string line; std::getline(in, line);) {
+      ++line_number;
       if (line.empty()) continue;
       Json rec;
       try {
@@ -132,67 +134,73 @@ int main(int argc, char** argv) {
         ++bad_lines;  // a line cut by a kill: ignore
         continue;
       }
-      const std::string topic = rec.value("topic", "");
-      const Json& d = rec["data"];
-      if (topic == "task_targets" && d.value("task", "") == hand_task) {
-        const Json& p = d["pose"]["position"];
-        target = Eigen::Vector3d(p["x"].get<double>(), p["y"].get<double>(), p["z"].get<double>());
-        segments.push_back({*target, NAN, 0});
-      } else if (topic == "robot_state") {
-        const Eigen::VectorXd q = checker.configuration(sampleOf(d));
-        const hqp::runcheck::StateMetrics m = checker.check(q);
-        ++states;
-        if (m.limit_violation > max_violation) {
-          max_violation = m.limit_violation;
-          worst_joint = m.worst_joint;
-        }
-        // Pairs closer than d_s at the first state are reported apart (e.g. two collision
-        // bodies of one rigid part that the SRDF leaves enabled: their distance cannot change).
-        if (states == 1)
-          for (const auto& [pair, d] : m.close)
-            if (d < d_s) {
-              preexisting[pair] = d;
-              preexisting_names += (preexisting_names.empty() ? "" : ", ") + checker.pairName(pair);
+      // A record that parses but lacks a field (another tool's file, an older format) escaped
+      // as the JSON library's message, without the file or line; likewise a wrong state.
+      try {
+        const std::string topic = rec.value("topic", "");
+        const Json& d = rec["data"];
+        if (topic == "task_targets" && d.value("task", "") == hand_task) {
+          const Json& p = d["pose"]["position"];
+          target = Eigen::Vector3d(p["x"].get<double>(), p["y"].get<double>(), p["z"].get<double>());
+          segments.push_back({*target, NAN, 0});
+        } else if (topic == "robot_state") {
+          const Eigen::VectorXd q = checker.configuration(sampleOf(d));
+          const hqp::runcheck::StateMetrics m = checker.check(q);
+          ++states;
+          if (m.limit_violation > max_violation) {
+            max_violation = m.limit_violation;
+            worst_joint = m.worst_joint;
+          }
+          // Pairs closer than d_s at the first state are reported apart (e.g. two collision
+          // bodies of one rigid part that the SRDF leaves enabled: their distance cannot change).
+          if (states == 1)
+            for (const auto& [pair, d] : m.close)
+              if (d < d_s) {
+                preexisting[pair] = d;
+                preexisting_names += (preexisting_names.empty() ? "" : ", ") + checker.pairName(pair);
+              }
+          bool below = false;
+          for (const auto& [pair, d] : m.close) {
+            auto it = preexisting.find(pair);
+            if (it != preexisting.end()) {
+              preexisting_decrease = std::max(preexisting_decrease, it->second - d);
+              continue;
             }
-        bool below = false;
-        for (const auto& [pair, d] : m.close) {
-          auto it = preexisting.find(pair);
-          if (it != preexisting.end()) {
-            preexisting_decrease = std::max(preexisting_decrease, it->second - d);
-            continue;
+            if (d < min_distance) {
+              min_distance = d;
+              closest_pair = checker.pairName(pair);
+            }
+            // Held at d_s, the distance sits at d_s to rounding (1e-15 m below): not a violation.
+            below = below || d < d_s - kBelowTolerance;
           }
-          if (d < min_distance) {
-            min_distance = d;
-            closest_pair = checker.pairName(pair);
+          if (below) ++below_ds;
+          if (feet0.empty()) {
+            for (const auto& f : feet) feet0.push_back(checker.framePose(f));
+            com0 = checker.com();
           }
-          // Held at d_s, the distance sits at d_s to rounding (1e-15 m below): not a violation.
-          below = below || d < d_s - kBelowTolerance;
+          for (size_t k = 0; k < feet.size(); ++k) {
+            const Eigen::Isometry3d X = checker.framePose(feet[k]);
+            feet_drift = std::max(feet_drift, (X.translation() - feet0[k].translation()).norm());
+            feet_rot_drift = std::max(feet_rot_drift, hqp::runcheck::rotationAngle(feet0[k].linear(), X.linear()));
+          }
+          com_drift = std::max(com_drift, (checker.com() - com0).norm());
+          if (target) {
+            hand_error = (checker.framePose(hand_frame).translation() - *target).norm();
+            segments.back().final_error = hand_error;
+            ++segments.back().states;
+          }
+        } else if (topic == "solver_diagnostics") {
+          ++diags;
+          solve.push_back(d["solve_time"].get<double>() * 1e6);
+          cycle.push_back(d["cycle_time"].get<double>() * 1e6);
+          iters.push_back(d["iterations"].get<double>());
+          if (d["status"].get<int>() != 0) ++not_optimal;
+          if (d["status_text"].get<std::string>().find("hold") != std::string::npos) ++holds;
+          if (!d["rejected_blocks"].empty()) ++rejected;
+          last_diag = d;
         }
-        if (below) ++below_ds;
-        if (feet0.empty()) {
-          for (const auto& f : feet) feet0.push_back(checker.framePose(f));
-          com0 = checker.com();
-        }
-        for (size_t k = 0; k < feet.size(); ++k) {
-          const Eigen::Isometry3d X = checker.framePose(feet[k]);
-          feet_drift = std::max(feet_drift, (X.translation() - feet0[k].translation()).norm());
-          feet_rot_drift = std::max(feet_rot_drift, hqp::runcheck::rotationAngle(feet0[k].linear(), X.linear()));
-        }
-        com_drift = std::max(com_drift, (checker.com() - com0).norm());
-        if (target) {
-          hand_error = (checker.framePose(hand_frame).translation() - *target).norm();
-          segments.back().final_error = hand_error;
-          ++segments.back().states;
-        }
-      } else if (topic == "solver_diagnostics") {
-        ++diags;
-        solve.push_back(d["solve_time"].get<double>() * 1e6);
-        cycle.push_back(d["cycle_time"].get<double>() * 1e6);
-        iters.push_back(d["iterations"].get<double>());
-        if (d["status"].get<int>() != 0) ++not_optimal;
-        if (d["status_text"].get<std::string>().find("hold") != std::string::npos) ++holds;
-        if (!d["rejected_blocks"].empty()) ++rejected;
-        last_diag = d;
+      } catch (const std::exception& e) {  // also a state of another robot (the checker's message)
+        throw std::runtime_error(recording + ": line " + std::to_string(line_number) + ": " + e.what());
       }
     }
     if (states == 0) throw std::runtime_error(recording + ": no robot_state sample");

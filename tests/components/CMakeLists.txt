@@ -38,6 +38,11 @@ add_test(NAME dds_hqp_topic
 add_test(NAME tools_bad_number_flags
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_number_flags.sh ${CMAKE_BINARY_DIR}/bin)
 
+# hqp-run-summary names the file and line of a recording it cannot use.
+add_test(NAME tools_run_summary_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_summary_input.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_SOURCE_DIR}/geometry/robots/talos/talos_reduced.urdf)
+
 set_tests_properties(dds_common dds_roundtrip dds_liveliness dds_hqp_topic PROPERTIES
   ENVIRONMENT "${HQP_DDS_TEST_ENV}" LABELS dds)
 set_tests_properties(dds_roundtrip dds_liveliness dds_hqp_topic PROPERTIES TIMEOUT 120)
