@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
 
 #include "hqp/geometry/collision_model.hpp"
@@ -110,5 +111,13 @@ TEST(Obstacles, BadFilesNameTheFileAndObstacle) {
   EXPECT_NE(msg.find("no_such_mesh.stl"), std::string::npos) << msg;
   msg = messageOf([&] { loadObstacles(c, test::dataDir() + "/planar_2link.urdf"); });  // not JSON
   EXPECT_NE(msg.find("planar_2link.urdf"), std::string::npos) << msg;
+  // A degenerate shape names its obstacle (the shape's message alone did not say which).
+  const std::string flat = ::testing::TempDir() + "/obstacles_flat_box.json";
+  std::ofstream(flat) << R"({"obstacles": [{"name": "ball", "type": "sphere", "radius": 0.1},
+                                           {"name": "flat", "type": "box", "size": [1, 0, 1]}]})";
+  CollisionModel c2 = loadCollisionModel(m, urdf);
+  msg = messageOf([&] { loadObstacles(c2, flat); });
+  EXPECT_NE(msg.find("obstacles_flat_box.json': obstacle 1 ('flat'): box with a non-positive side"), std::string::npos)
+      << msg;
   EXPECT_EQ(c.bodies.size(), 2u);  // nothing added by the failures
 }
