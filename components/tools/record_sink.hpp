@@ -56,7 +56,8 @@ class TopicRecorder : public eprosima::fastdds::dds::DataReaderListener {
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     if (s.current_count_change > 0) log::info(topic_, ": writer matched (", s.current_count, " matched)");
-    else if (s.current_count_change < 0) log::warn(topic_, ": writer gone (", s.current_count, " matched)");
+    // A writer that leaves is info, not a warning: hqp-target's writers come and go by design.
+    else if (s.current_count_change < 0) log::info(topic_, ": writer gone (", s.current_count, " matched)");
   }
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
