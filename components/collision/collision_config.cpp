@@ -80,10 +80,10 @@ void load_collision_config(const std::string& path, CollisionConfig& cfg) {
     cfg.damper.d_inc = j.value("d_inc", cfg.damper.d_inc);
     if (j.contains("damper_rows")) set_damper_rows(cfg, j["damper_rows"].get<std::string>());
     if (j.contains("max_rows_per_pair")) {
-      const long long rows = j["max_rows_per_pair"].is_number_integer() ? j["max_rows_per_pair"].get<long long>() : 0;
-      if (!j["max_rows_per_pair"].is_number_integer() || rows < 1 || rows > 1000)
-        throw std::invalid_argument("max_rows_per_pair must be a whole number in [1, 1000], got " +
-                                    j["max_rows_per_pair"].dump());
+      // As a number first: get<int> wrapped an integer beyond int (4294967297 became 1).
+      const double rows = j["max_rows_per_pair"].get<double>();
+      const std::string problem = cli::whole_problem(rows, 1, 1000);
+      if (!problem.empty()) throw std::invalid_argument("max_rows_per_pair " + problem);
       cfg.plane.max_rows_per_pair = static_cast<int>(rows);
     }
     cfg.deadline_ms = j.value("deadline_ms", cfg.deadline_ms);

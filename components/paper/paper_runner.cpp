@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "hqp/baselines.hpp"
+#include "hqp_cli/parse.hpp"
 #include "hqp/geometry/collision_model.hpp"
 #include "hqp/geometry/kinematics.hpp"
 #include "hqp/geometry/model.hpp"
@@ -65,8 +66,8 @@ std::vector<double> numbers(const json& v, size_t n, const std::string& file, co
 int wholeField(const json& v, int lo, int hi, const std::string& file, const std::string& where) {
   if (!v.is_number()) fail(file, where, "expected a number, got " + v.dump());
   const double d = v.get<double>();
-  if (!(d >= lo && d <= hi && d == std::floor(d)))
-    fail(file, where, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
+  const std::string problem = hqp::cli::whole_problem(d, lo, hi);
+  if (!problem.empty()) fail(file, where, problem);
   return static_cast<int>(d);
 }
 

@@ -1,12 +1,13 @@
 #include "robot_state_config.hpp"
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
+
+#include "hqp_cli/parse.hpp"
 
 namespace hqp::components {
 
@@ -43,9 +44,8 @@ void load_robot_state_config(const std::string& path, RobotStateConfig& cfg) {
     if (j.contains("joint_states_decimation")) {
       // As a number first: read as an int, 2.5 became 2 and 1e30 was undefined.
       const double d = j["joint_states_decimation"].get<double>();
-      if (!(d >= 0 && d <= 1e9 && d == std::floor(d)))
-        throw std::runtime_error(path + ": joint_states_decimation must be a whole number in [0, 1e9], got " +
-                                 j["joint_states_decimation"].dump());
+      const std::string problem = hqp::cli::whole_problem(d, 0, 1e9);
+      if (!problem.empty()) throw std::runtime_error(path + ": joint_states_decimation " + problem);
       cfg.joint_states_decimation = static_cast<int>(d);
     }
     cfg.deadline_ms = j.value("deadline_ms", cfg.deadline_ms);

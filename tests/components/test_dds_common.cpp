@@ -115,7 +115,9 @@ TEST(Cli, RangesAreCheckedWithOneWording) {
   EXPECT_EQ(format_number(1.5e-7), "1.5e-7");
   EXPECT_EQ(format_number(100000), "100000");
   EXPECT_EQ(format_number(1e6), "1e6");
-  EXPECT_EQ(format_number(2500000), "2.5e6");
+  EXPECT_EQ(format_number(2500000), "2500000");
+  EXPECT_EQ(format_number(4294967297.0), "4294967297");
+  EXPECT_EQ(format_number(3e20), "3e20");
   EXPECT_EQ(format_number(0.1 + 0.2), "0.30000000000000004");  // reads back as itself
   EXPECT_EQ(format_number(std::nan("")), "nan");
   auto message = [](auto&& f) {

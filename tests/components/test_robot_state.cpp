@@ -425,7 +425,7 @@ TEST(RobotState, BadArgumentsExitNonZero) {
   expect_refused({"--joint-states-decimation", "2.5"}, "--joint-states-decimation: expected an integer, got '2.5'");
   const std::string config = dir + "/decimation.json";
   std::ofstream(config) << R"({"joint_states_decimation": 1e30})";
-  expect_refused({"--config", config}, "decimation.json: joint_states_decimation must be a whole number in [0, 1e9], got 1e+30");
+  expect_refused({"--config", config}, "decimation.json: joint_states_decimation must be a whole number in [0, 1e9], got 1e30");
   hqp::test::ChildProcess missing({HQP_ROBOT_STATE_EXE, "--urdf", "/nonexistent.urdf", "--domain", "86"});
   status = missing.wait(10s);
   ASSERT_TRUE(status.has_value());

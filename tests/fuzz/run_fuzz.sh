@@ -45,7 +45,8 @@ else
   bin="$out/fuzz_stack_config"
   core="$root/components/hqp_solver/core"
   sources=("$root/tests/fuzz/fuzz_stack_config.cpp" "$core/src/stack_config.cpp" "$root/solver/src/options.cpp")
-  includes=(-I "$core/include" -I "$core/src" -I "$root/solver/include" -I "$root/geometry/include" -I /usr/include/eigen3)
+  includes=(-I "$core/include" -I "$core/src" -I "$root/solver/include" -I "$root/geometry/include"
+            -I "$root/components/cli/include" -I /usr/include/eigen3)
 fi
 if [[ ! -x $bin ]] || [[ -n $(find "${sources[@]}" "$root/solver/include" "$root/components/hqp_solver/core/include" \
                                -newer "$bin" -name '*.[ch]pp' | head -1) ]]; then

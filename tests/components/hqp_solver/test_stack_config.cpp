@@ -106,7 +106,7 @@ TEST(StackConfig, OtherErrors) {
   EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "c", "type": "external"}]}])", R"("timing": {"mode": "fast"},)"); })
                 .find("field 'timing.mode'"), std::string::npos);
   EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "c", "type": "external", "max_rows": 1000000}]}])"); })
-                .find("task 'c' field 'max_rows': must be a whole number in [0, 20000], got 1000000"), std::string::npos);
+                .find("task 'c' field 'max_rows': must be a whole number in [0, 20000], got 1e6"), std::string::npos);
   // Counts read as ints: 2.5 was truncated to 2, 1e30 was undefined (both now refused).
   EXPECT_NE(errorOf([] { talosConfig(R"([{"name": "a", "tasks": [{"name": "c", "type": "external", "max_rows": 2.5}]}])"); })
                 .find("task 'c' field 'max_rows': must be a whole number in [0, 20000], got 2.5"), std::string::npos);
@@ -127,7 +127,7 @@ TEST(StackConfig, SolverOptionsAndTyposInTheFileObjects) {
   EXPECT_NE(errorOf([&] { talosConfig(levels, R"("solver": {"damping": -0.1},)"); })
                 .find("field 'solver': SolverOptions::damping must be finite and >= 0, got -0.1"), std::string::npos);
   EXPECT_NE(errorOf([&] { talosConfig(levels, R"("solver": {"max_iterations": -1},)"); })
-                .find("field 'max_iterations': must be a whole number in [0, 1000000000], got -1"), std::string::npos);
+                .find("field 'max_iterations': must be a whole number in [0, 1e9], got -1"), std::string::npos);
   EXPECT_NE(errorOf([&] { talosConfig(levels, R"("solver": {"max_iterations": 1e30},)"); })
                 .find("field 'max_iterations': must be a whole number"), std::string::npos);
   // A misspelt key of the solver, timing or top-level object is refused with its name.

@@ -52,8 +52,9 @@ inline int integer_arg(const std::string& what, const std::string& text) {
 }
 
 /// The shortest text that reads back as v, exponents without '+' and leading zeros: "1e9",
-/// "0.02", "-5", "1e300", "nan"; whole numbers below 1e6 in full ("100000"). For messages:
-/// std::ostream prints 1e9 as "1e+09".
+/// "0.02", "-5", "1e300", "nan"; whole numbers in full below 1e6 ("100000") and below 1e15
+/// unless one digit and an exponent say them ("2500000", "4294967297", but "1e9"). For
+/// messages: std::ostream prints 1e9 as "1e+09".
 inline std::string format_number(double v) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
   char text[32];
@@ -68,6 +69,12 @@ inline std::string format_number(double v) {
   std::string s = text;
   const auto e = s.find('e');
   if (e == std::string::npos) return s;
+  // A whole number whose short form needs more than one digit before its exponent reads better
+  // in full: 4294967297, not 4.294967297e9 (1e9 stays 1e9).
+  if (v == std::floor(v) && std::fabs(v) < 1e15 && s.find('.') != std::string::npos) {
+    std::snprintf(text, sizeof text, "%.0f", v);
+    return text;
+  }
   std::string exponent = s.substr(e + 1);
   const bool negative = exponent[0] == '-';
   if (exponent[0] == '+' || negative) exponent.erase(0, 1);
@@ -91,21 +98,32 @@ inline Interval above(double lo, double hi) { return {lo, hi, true, false}; }
 /// [lo, hi].
 inline Interval within(double lo, double hi) { return {lo, hi, false, false}; }
 
-/// Nothing, or std::invalid_argument "<what> must be in (lo, hi] <unit>, got <v>" (NaN is never
-/// inside). One wording for every tool; what names the flag and, where there is one, the key
-/// ("--lease-ms (lease_ms)").
-inline void require_in(const std::string& what, double v, const Interval& range, const std::string& unit = "") {
-  if (range.contains(v)) return;
-  throw std::invalid_argument(what + " must be in " + range.text() + (unit.empty() ? "" : " " + unit) + ", got " +
-                              format_number(v));
+/// "" when v is inside range, else "must be in (lo, hi] <unit>, got <v>" (NaN is never inside):
+/// the words of require_in, for a caller that names the place its own way (a file's key).
+inline std::string range_problem(double v, const Interval& range, const std::string& unit = "") {
+  if (range.contains(v)) return "";
+  return "must be in " + range.text() + (unit.empty() ? "" : " " + unit) + ", got " + format_number(v);
 }
 
-/// Nothing, or std::invalid_argument "<what> must be a whole number in [lo, hi], got <v>" (a
-/// count read as a double: -3 must not wrap around, 2.5 must not be truncated).
+/// "" when v is a whole number in [lo, hi], else "must be a whole number in [lo, hi], got <v>"
+/// (a count read as a double: -3 must not wrap around, 2.5 must not be truncated, 1e30 must not
+/// reach an int).
+inline std::string whole_problem(double v, double lo, double hi) {
+  if (v >= lo && v <= hi && v == std::floor(v)) return "";
+  return "must be a whole number in " + within(lo, hi).text() + ", got " + format_number(v);
+}
+
+/// Nothing, or std::invalid_argument "<what> must be in (lo, hi] <unit>, got <v>". One wording
+/// for every tool; what names the flag and, where there is one, the key ("--lease-ms (lease_ms)").
+inline void require_in(const std::string& what, double v, const Interval& range, const std::string& unit = "") {
+  const std::string problem = range_problem(v, range, unit);
+  if (!problem.empty()) throw std::invalid_argument(what + " " + problem);
+}
+
+/// Nothing, or std::invalid_argument "<what> must be a whole number in [lo, hi], got <v>".
 inline void require_whole(const std::string& what, double v, double lo, double hi) {
-  if (v >= lo && v <= hi && v == std::floor(v)) return;
-  throw std::invalid_argument(what + " must be a whole number in " + within(lo, hi).text() + ", got " +
-                              format_number(v));
+  const std::string problem = whole_problem(v, lo, hi);
+  if (!problem.empty()) throw std::invalid_argument(what + " " + problem);
 }
 
 }  // namespace hqp::cli

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hqp_cli/parse.hpp"
+
 namespace hqp::controller {
 
 using nlohmann::json;
@@ -69,10 +71,19 @@ double number(const json& obj, const char* key, double fallback, const Where& at
 /// A whole number in [lo, hi] (a count): read as an int, 2.5 became 2 and 1e30 was undefined.
 int whole(const json& obj, const char* key, int fallback, int lo, int hi, const Where& at) {
   const double v = number(obj, key, fallback, at);
-  if (!(v >= lo && v <= hi && v == std::floor(v)))
-    at.fail(key, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                     find(obj, key)->dump());
+  const std::string problem = cli::whole_problem(v, lo, hi);
+  if (!problem.empty()) at.fail(key, problem);
   return static_cast<int>(v);
+}
+
+/// A duration given in ms, in seconds; outside `range` (ms) refused: a negative wait or
+/// deadline was taken as it came.
+double seconds(const json& obj, const char* key, double fallback_ms, const cli::Interval& range, const Where& at,
+               const std::string& field) {
+  const double ms = number(obj, key, fallback_ms, at);
+  const std::string problem = cli::range_problem(ms, range);
+  if (!problem.empty()) at.fail(field, problem);
+  return ms * 1e-3;
 }
 
 /// A key of `obj` not in `keys` is refused (a typo must not pass silently); `object` prefixes
@@ -254,8 +265,8 @@ TaskConfig parseTask(const json& task, size_t index, Where at, const StackConfig
     case TaskType::kExternal:
       t.block_id = text(task, "id", at, t.name.c_str());
       t.required = boolean(task, "required", false, at);
-      t.deadline_s = number(task, "deadline_ms", stack.timing.block_deadline_s * 1e3, at) * 1e-3;
-      if (!(t.deadline_s > 0 && t.deadline_s <= 1e6)) at.fail("deadline_ms", "must be in (0, 1e9]");
+      t.deadline_s = seconds(task, "deadline_ms", stack.timing.block_deadline_s * 1e3, cli::above(0, 1e9), at,
+                             "deadline_ms");
       // The controller sizes the solver for it when the stack is built, and the solver's
       // workspace grows with the square of the rows.
       t.max_rows = whole(task, "max_rows", 64, 0, kMaxExternalRows, at);
@@ -311,16 +322,11 @@ StackConfig parseStackConfig(const std::string& json_text, const std::string& or
     if (mode == "latest") cfg.timing.mode = TimingMode::kLatest;
     else if (mode == "synchronous") cfg.timing.mode = TimingMode::kSynchronous;
     else at.fail("timing.mode", "expected \"latest\" or \"synchronous\", got '" + mode + "'");
-    cfg.timing.sync_timeout_s = number(*t, "sync_timeout_ms", 50, at) * 1e-3;
-    cfg.timing.block_deadline_s = number(*t, "block_deadline_ms", 20, at) * 1e-3;
-    cfg.timing.state_deadline_s = number(*t, "state_deadline_ms", 100, at) * 1e-3;
-    // A negative wait or deadline was taken as it came.
-    if (!(cfg.timing.sync_timeout_s >= 0 && cfg.timing.sync_timeout_s <= 1e6))
-      at.fail("timing.sync_timeout_ms", "must be in [0, 1e9]");
-    if (!(cfg.timing.block_deadline_s > 0 && cfg.timing.block_deadline_s <= 1e6))
-      at.fail("timing.block_deadline_ms", "must be in (0, 1e9]");
-    if (!(cfg.timing.state_deadline_s > 0 && cfg.timing.state_deadline_s <= 1e6))
-      at.fail("timing.state_deadline_ms", "must be in (0, 1e9]");
+    cfg.timing.sync_timeout_s = seconds(*t, "sync_timeout_ms", 50, cli::within(0, 1e9), at, "timing.sync_timeout_ms");
+    cfg.timing.block_deadline_s =
+        seconds(*t, "block_deadline_ms", 20, cli::above(0, 1e9), at, "timing.block_deadline_ms");
+    cfg.timing.state_deadline_s =
+        seconds(*t, "state_deadline_ms", 100, cli::above(0, 1e9), at, "timing.state_deadline_ms");
   }
   const std::string unlisted = text(root, "unlisted_blocks", at, "reject");
   if (unlisted == "reject") cfg.unlisted = UnlistedBlocks::kReject;
