@@ -30,6 +30,21 @@ using ConstPacketMap = Eigen::Map<const Packet>;
 
 inline int packets(int len) { return (len + kLanes - 1) / kLanes; }
 
+// Register budget of the WY block's kernels (rowsTimesV, rowsMinusWVt): kWyPackets x
+// kWyChunk packet accumulators plus kWyPackets packets of the rows. With AVX-512 (32
+// registers of 8 doubles) two packets share each load of V and eight reflections stay in
+// registers. With AVX2 (16 registers of 4 doubles: a packet is two) that spills; one packet
+// and six reflections fill 15 registers. Measured on Zen 3 (hqp-bench, binaries alternated,
+// 2026-12-24): paper 36 x 6 8.0 -> 7.4 us, paper-50 30.5 -> 26.4 us; 2 x 3, 2 x 4, 1 x 4,
+// 1 x 5 in between, 1 x 7 and 1 x 8 slower than 2 x 8 (paper-50 43-47 us).
+#if defined(__AVX512F__)
+constexpr int kWyPackets = 2;
+constexpr int kWyChunk = 8;
+#else
+constexpr int kWyPackets = 1;
+constexpr int kWyChunk = 6;
+#endif
+
 /// laneMask(v): v ones, then zeros.
 constexpr double kMaskTable[2 * kLanes] = {1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0};
 inline Packet laneMask(int valid) { return ConstPacketMap(kMaskTable + kLanes - valid); }
@@ -137,7 +152,7 @@ struct LevelReflector {
 /// products starts at column j0. Scratch XV and W: kLanes r P each.
 template <int P>
 inline void applyToRowPackets(const LevelReflector& H, int r, double* X, int ldx, double* XV, double* W) {
-  constexpr int kChunk = 8;  // reflections whose X V stays in registers
+  constexpr int kChunk = kWyChunk;  // reflections whose X V stays in registers
   inGroups<kChunk>(r, [&](int j0, auto w) {
     rowsTimesV<P, decltype(w)::value>(X, ldx, H.V + static_cast<std::ptrdiff_t>(j0) * H.ld, H.ld, j0, H.nf,
                                       XV + kLanes * P * j0);
@@ -346,8 +361,9 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
       double* const XV = ws.eq_XV.data();
       double* const W = XV + 2 * kLanes * r;
       int pk = 0;
-      for (; pk + 2 <= np; pk += 2) applyToRowPackets<2>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
-      if (pk < np) applyToRowPackets<1>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
+      if constexpr (kWyPackets == 2)
+        for (; pk + 2 <= np; pk += 2) applyToRowPackets<2>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
+      for (; pk < np; ++pk) applyToRowPackets<1>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
     }
     // Targets of the level in its coordinates: e_k - M_k y_{<k} (eq. 31), in place in b.
     for (int pk = 0; pk < packets(m) && c0 > 0; ++pk) {
