@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -38,7 +39,11 @@ Times the HCOD solver and the baselines on the benchmark cases of issue 2, on
 one core pinned with sched_setaffinity, and prints median and p99 per case
 and method, then one line per target of the issue (PASS/MISS), and with the 36x6
 stack a machine reference: Eigen's HouseholderQR and PartialPivLU of the same
-stacked 36 x 36 matrix, timed in this binary (what the processor gives).
+stacked 36 x 36 matrix, timed in this binary (what the processor gives). Then
+the same stack's ratios timed interleaved (one HCOD solve, one QR, one LU and,
+with the svd method, one SVD recursion per round; medians of the per-round
+ratios): this machine's speed swings up to 1.7x for seconds at a time, which a
+ratio of medians timed one after the other takes in, and an interleaved one not.
 
 Before anything is timed, every HCOD configuration is run on every problem and
 must return status optimal with violation vectors equal to the cascade's,
@@ -794,6 +799,23 @@ int main(int argc, char** argv) {
                       "the whole HCOD solve %.2f us (%.2fx the QR's time)\n",
                       ref.rows, ref.cols, ref.samples, ref.householder_qr_us, ref.partial_piv_lu_us, h->median,
                       h->median / ref.householder_qr_us);
+          // The same ratios with the calls interleaved, one of each per round, so that a slow
+          // phase of the machine falls on all of them (machine_reference.hpp).
+          const Problem& p = c.problems.front();
+          const bool with_svd = find(ms, "paper-36x6", "svd") != nullptr;
+          auto hcod = makeSolver(Kind::HcodCold, cfg);
+          auto svd = makeSolver(Kind::Svd, cfg);
+          hqp::bench::DenseFactorisations dense(p);
+          std::vector<std::function<void()>> calls = {[&] { hcod->reset(); hcod->solve(p); },
+                                                      [&] { dense.householderQr(); }, [&] { dense.partialPivLu(); }};
+          if (with_svd) calls.push_back([&] { svd->solve(p); });
+          const auto t = hqp::bench::interleavedMicroseconds(calls, repeat, 2 * cfg.max_seconds);
+          std::printf("Interleaved (HCOD solve, QR, LU%s in turn, %zu rounds; medians of the per-round ratios): "
+                      "HCOD / QR %.2fx, HCOD / LU %.2fx",
+                      with_svd ? ", SVD recursion" : "", t[0].size(), hqp::bench::medianRatio(t[0], t[1]),
+                      hqp::bench::medianRatio(t[0], t[2]));
+          if (with_svd) std::printf(", SVD / HCOD %.1fx", hqp::bench::medianRatio(t[3], t[0]));
+          std::printf("\n");
         }
   }
   return mismatches > 0 ? 1 : 0;

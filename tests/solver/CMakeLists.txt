@@ -38,7 +38,7 @@ set_tests_properties(hqp_certify_bad_input PROPERTIES
 add_test(NAME hqp_bench_paper_36x6
          COMMAND hqp-bench --filter =paper-36x6 --methods hcod-cold,svd --repeat 20 --max-seconds 0.05)
 set_tests_properties(hqp_bench_paper_36x6 PROPERTIES
-  PASS_REGULAR_EXPRESSION "all agree.*SVD/HCOD speed-up on the 36x6 stack.*Machine reference, the 36x6 stack's stacked J \\(36 x 36\\)")
+  PASS_REGULAR_EXPRESSION "all agree.*SVD/HCOD speed-up on the 36x6 stack.*Machine reference, the 36x6 stack's stacked J \\(36 x 36\\).*Interleaved \\(HCOD solve, QR, LU, SVD recursion in turn, [0-9]+ rounds.*SVD / HCOD [0-9.]+x")
 
 # An empty range of problems checked nothing and still reported "0 problems ..." with exit 0.
 add_test(NAME hqp_certify_empty_range
