@@ -6,7 +6,7 @@ file(GLOB HQP_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c
 add_library(hqp_controller STATIC ${HQP_CONTROLLER_SOURCES})
 target_include_directories(hqp_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core/src)
-target_link_libraries(hqp_controller PUBLIC hqp_solver hqp_geometry PRIVATE hqp_cli nlohmann_json::nlohmann_json)
+target_link_libraries(hqp_controller PUBLIC hqp_solver hqp_geometry hqp_cli PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(hqp_controller PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB HQP_SOLVER_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace hqp {
 
@@ -19,12 +20,12 @@ std::optional<std::string> checkOptions(const SolverOptions& o) {
     }
     return "SolverOptions::" + std::string(name) + " must be finite and >= 0, got " + why.str();
   };
-  if (!(std::isfinite(o.rank_threshold) && o.rank_threshold >= 0)) return bad("rank_threshold", o.rank_threshold);
-  if (!(std::isfinite(o.feasibility_tolerance) && o.feasibility_tolerance >= 0))
-    return bad("feasibility_tolerance", o.feasibility_tolerance);
-  if (!(std::isfinite(o.multiplier_tolerance) && o.multiplier_tolerance >= 0))
-    return bad("multiplier_tolerance", o.multiplier_tolerance);
-  if (!(std::isfinite(o.damping) && o.damping >= 0)) return bad("damping", o.damping);
+  const std::pair<const char*, double> non_negative[] = {{"rank_threshold", o.rank_threshold},
+                                                         {"feasibility_tolerance", o.feasibility_tolerance},
+                                                         {"multiplier_tolerance", o.multiplier_tolerance},
+                                                         {"damping", o.damping}};
+  for (const auto& [name, v] : non_negative)
+    if (!(std::isfinite(v) && v >= 0)) return bad(name, v);
   if (o.max_iterations < 0)
     return "SolverOptions::max_iterations must be >= 0 (0: the default cap), got " + std::to_string(o.max_iterations);
   return std::nullopt;

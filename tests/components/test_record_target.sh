@@ -70,10 +70,8 @@ grep -q '"values":\[0.1,0.2,0.3\]' "$WORK/late.jsonl" || fail "late target: $(ca
 
 # A recorder says when the writer of a topic comes and goes, and counts each topic at exit
 # (robot_state stops cleanly: its writer is unmatched at once, no lease to wait for).
-wait_line() {  # wait_line FILE TEXT: until TEXT is in FILE, 20 s at most
-  local end=$(($(date +%s) + 20))
-  until grep -qF -- "$2" "$1" 2> /dev/null; do [ "$(date +%s)" -lt "$end" ] || return 1; sleep 0.1; done
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../support/wait_log.sh"
+wait_line() { wait_log "$1" "$2" 20 -F; }  # wait_line FILE TEXT: until TEXT is in FILE, 20 s at most
 "$RECORD" "${DDS[@]}" --topics robot_state,solver_diagnostics --output "$WORK/gone.jsonl" --duration 30 \
   2> "$WORK/record_gone.log" &
 GONE_PID=$!

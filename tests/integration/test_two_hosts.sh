@@ -136,10 +136,7 @@ on_a robot_state "$robot_state" --config "$cfg/robot_state_talos.json"
 # Wait (timeout 30 s) until the graph is matched end to end: robot_state on A tracks commands of
 # the solver on B, which sends none but holds until it has states from A and collision blocks
 # from A. Discovery takes 1-2 s here, longer with 2.9.1's missed first reply.
-wait_log() {  # wait_log FILE PATTERN TIMEOUT_S
-  local end=$(( $(date +%s) + $3 ))
-  until grep -q "$2" "$1" 2>/dev/null; do [ "$(date +%s)" -lt "$end" ] || return 1; sleep 0.1; done
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../support/wait_log.sh"  # wait_log FILE PATTERN TIMEOUT_S
 t0=$(date +%s.%N) matched=1
 # robot_state logs "tracking commands" at the first tracking command, or "commands resumed" when
 # the solver's first commands were holds followed by a gap past the 20 ms timeout (a slow first

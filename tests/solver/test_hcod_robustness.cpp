@@ -379,7 +379,6 @@ TEST(HcodRobustness, ZeroDampingMatchesUndampedReferences) {
   EXPECT_EQ(checked, 60);
 }
 
-
 // Options a solver cannot use are refused by every solver's constructor, with the parameter
 // named (a negative damping was taken as none and lost the equality fast path; a negative cap
 // meant the default; a NaN tolerance made every comparison false).
@@ -420,6 +419,7 @@ TEST(HcodRobustness, UnusableOptionsAreRefusedByEverySolver) {
   zero_tolerances.rank_threshold = 0;
   EXPECT_NO_THROW(hcod.setOptions(zero_tolerances));
 }
+
 // ----------------------------------------------------- infeasible top level
 
 TEST(HcodRobustness, InfeasibleHighestLevelDegradesToLeastViolation) {

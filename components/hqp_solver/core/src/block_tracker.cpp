@@ -53,16 +53,12 @@ std::string BlockTracker::place(const ExternalBlock& b, int configured, int& lev
 void BlockTracker::logOnce(const std::string& id, const BlockProblem& p) {
   // Bounded: a producer that puts a counter in its id would otherwise grow the set and the log
   // by one entry per sample. Past the bound, the rejections are still in the diagnostics.
-  if (logged_.size() >= kMaxLoggedRejections) {
-    if (!logged_full_) {
-      logged_full_ = true;
-      log(true, "more than " + std::to_string(kMaxLoggedRejections) +
-                    " kinds of block rejection logged (distinct ids x reasons): further ones are not logged "
-                    "(each cycle's diagnostics still list them in rejected_blocks)");
-    }
-    return;
-  }
-  if (logged_.insert(id + "\n" + p.kind).second) log(true, "block '" + id + "' rejected: " + p.text);
+  bool bound_reached = false;
+  if (logged_.first(id + "\n" + p.kind, bound_reached)) log(true, "block '" + id + "' rejected: " + p.text);
+  else if (bound_reached)
+    log(true, "more than " + std::to_string(logged_.max_keys()) +
+                  " kinds of block rejection logged (distinct ids x reasons): further ones are not logged "
+                  "(each cycle's diagnostics still list them in rejected_blocks)");
 }
 
 std::string BlockTracker::offer(ExternalBlock& b, double now) {

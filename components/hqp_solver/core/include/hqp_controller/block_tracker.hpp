@@ -21,10 +21,10 @@
 #include <cstdint>
 #include <functional>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
+#include "hqp_cli/once_keys.hpp"
 #include "hqp_controller/controller.hpp"
 
 namespace hqp::controller {
@@ -89,9 +89,7 @@ class BlockTracker {
   std::vector<Slot> slots_;
   std::map<std::string, int> slot_of_id_;
   std::map<std::string, Extra> extras_;  // unlisted ids (kept only with as_published or rejected)
-  static constexpr std::size_t kMaxLoggedRejections = 256;
-  std::set<std::string> logged_;         // "id\nkind" already logged, at most kMaxLoggedRejections
-  bool logged_full_ = false;             // the bound was reached (said once)
+  cli::OnceKeys logged_{256};            // "id\nkind" already logged
   double unlisted_deadline_s_;
 };
 
