@@ -1027,6 +1027,88 @@ TEST(HcodRobustness, EqualityStackMultipliersWithDependentAndConflictingRows) {
   EXPECT_GE(dependent_levels, 150);
 }
 
+TEST(HcodRobustness, EqualityStackWhoseLastLevelTakesEveryFreeColumn) {
+  // A last level with at least as many rows as free columns is solved by a QR
+  // of its coordinates from the left (equality_fast_path.cpp, lastLevelByLeftQr),
+  // kept only when its pivots are clearly above the rank threshold: stacks where
+  // the last level has full rank in the free columns (the QR's solution) and
+  // where it has not (rank_free below the free columns: the pivots fail and the
+  // row-wise reduction gives the minimum-norm solution). Against the SVD
+  // recursion (u and violations), the KKT certificate with its minimum-norm
+  // check, and stationarity of every level's multipliers.
+  HcodSolver hcod;
+  SvdRecursionSolver svd;
+  int failures = 0, full_rank = 0, deficient = 0, compared = 0;
+  std::string first;
+  for (std::uint32_t seed = 0; seed < 80; ++seed) {
+    std::mt19937 rng(900 + seed);
+    RandomHlspOptions o;
+    o.n = 6 + static_cast<int>(seed % 45);
+    o.equality_only = true;
+    o.conflict_noise = 0.3;
+    const int above = 1 + static_cast<int>(seed % 3);
+    int taken = 0;  // rank of the levels above
+    for (int k = 0; k < above; ++k) {
+      RandomLevelSpec s;
+      s.rows = 1 + static_cast<int>((seed + 3 * k) % 6);
+      s.rank_free = std::min(s.rows, std::max(1, (o.n - 2) / (above + 1)));
+      s.rank_linked = k == 0 ? 0 : 1;
+      taken += s.rank_free;
+      o.levels.push_back(s);
+    }
+    const int nf = o.n - taken;
+    const bool make_deficient = seed % 2 == 1 && nf >= 2;
+    RandomLevelSpec last;
+    last.rows = nf + static_cast<int>(seed % 4) * (nf / 2 + 1);  // m >= nf
+    last.rank_free = make_deficient ? nf / 2 : nf;
+    last.rank_linked = 1;
+    o.levels.push_back(last);
+    const Problem p = randomHlsp(o, rng);
+    // The last level in the free columns of the levels above: its rank there and
+    // its conditioning, from an SVD of its rows times a basis of those columns.
+    Eigen::MatrixXd above_rows(0, p.n);
+    for (int k = 0; k < above; ++k) {
+      Eigen::MatrixXd stacked(above_rows.rows() + p.levels[k].rows(), p.n);
+      stacked << above_rows, p.levels[k].A;
+      above_rows = stacked;
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd_above(above_rows, Eigen::ComputeFullV);
+    const int free_cols = p.n - static_cast<int>((svd_above.singularValues().array() > 1e-9).count());
+    const Eigen::MatrixXd in_free = p.levels.back().A * svd_above.matrixV().rightCols(free_cols);
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(in_free).singularValues();
+    const int last_rank = static_cast<int>((sv.array() > 1e-9 * sv[0]).count());
+    ASSERT_GE(p.levels.back().rows(), free_cols) << seed;
+    (last_rank == free_cols ? full_rank : deficient) += 1;
+    // The SVD recursion keeps its projector explicitly: through an ill-conditioned
+    // last level (seed 76: a singular value of 1.9e-6 in the free columns) its
+    // rounding reaches the higher levels (level 0 violated by 6.6e-6). There the
+    // certificate and the multipliers decide alone.
+    const bool svd_reliable = sv[last_rank - 1] > 1e-4 * sv[0];
+    const Result& r = hcod.solve(p);
+    ASSERT_EQ(r.status, Status::Optimal) << seed;
+    std::string why = checkMultipliers(p, r);
+    KktOptions kkt;
+    kkt.check_minimum_norm = true;
+    if (const KktReport report = checkKkt(p, r.u, kkt); !report.pass) why += "KKT certificate fails: " + report.summary();
+    if (svd_reliable) {
+      ++compared;
+      const Result ref = svd.solve(p);
+      ASSERT_EQ(ref.status, Status::Optimal) << seed;
+      const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
+      if (!cmp.agree) why += "violations differ from the SVD recursion: " + cmp.message;
+      if ((r.u - ref.u).norm() > 1e-7 * (1 + ref.u.norm())) why += "u differs from the SVD recursion; ";
+    }
+    if (!why.empty() && failures++ == 0) first = "seed " + std::to_string(seed) + ": " + why;
+  }
+  std::printf("last level taking every free column: %d of full rank there, %d deficient; %d compared with the SVD recursion\n",
+              full_rank, deficient, compared);
+  EXPECT_EQ(failures, 0) << first;
+  // Both sides of the pivot test: the family covers what it claims.
+  EXPECT_GE(full_rank, 30);
+  EXPECT_GE(deficient, 20);
+  EXPECT_GE(compared, 60);
+}
+
 TEST(HcodRobustness, MultipliersOfAKnownProblem) {
   // Level 0: u0 <= 1. Level 1: u0 = 3 (violated by 2). Stationarity:
   // a1^T w1 + a0^T lambda0 = 0 -> w1 = -2 (u0 - 3), lambda0 = 2 >= 0 (upper).

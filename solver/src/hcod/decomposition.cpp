@@ -122,11 +122,6 @@ constexpr int kLeftQrFrom = 16;
 /// 533-546 -> 528-533 us, scale-50 unchanged; 16, 20 and 48 were slower on
 /// scale-200 (48 on scale-100 too).
 constexpr int kLeftQrPanel = 24;
-/// The QR is kept only when every pivot is this many times above the rank
-/// threshold (times the largest row norm); otherwise the row-wise reduction
-/// decides the rank as everywhere else (the pivots of the two differ).
-constexpr double kLeftQrPivotMargin = 1e3;
-
 /// Whether factorize tries the left QR on a block of m rows and nf free columns.
 bool leftQrCandidate(const Workspace& ws, int m, int nf, bool drop_dependent) {
   return !drop_dependent && nf >= kLeftQrFrom && m >= nf && m <= ws.n;

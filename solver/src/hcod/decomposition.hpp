@@ -5,6 +5,12 @@
 
 namespace hqp::detail {
 
+/// A QR from the left (buildBlock's, and the equality path's last level) is kept
+/// only when every pivot is this many times above the rank threshold (times the
+/// block's largest row norm); otherwise the row-wise reduction decides the rank
+/// as everywhere else (the pivots of the two differ).
+inline constexpr double kLeftQrPivotMargin = 1e3;
+
 /// Decomposes block b from scratch, its columns starting at c0: the rows'
 /// coordinates in Y[:, c0:] are reduced row by row with Householder
 /// reflections applied on the right of Y (eq. 19), rows whose remaining part

@@ -14,6 +14,8 @@
 // every packet lies inside them.
 #include "equality_fast_path.hpp"
 
+#include "decomposition.hpp"  // kLeftQrPivotMargin
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -229,6 +231,114 @@ inline void rowSquaredNorms(const double* X, int ldx, int count, int len, double
   }
 }
 
+/// X_q[0, np packets) -= s[q] v for C columns of X (stride ldx): v is read once.
+template <int C>
+inline void axpyColumns(double* X, int ldx, const double* v, int np, const double* s) {
+  for (int p = 0; p < np; ++p) {
+    const Packet vp = ConstPacketMap(v + kLanes * p);
+    for (int q = 0; q < C; ++q) {
+      PacketMap x(X + static_cast<std::ptrdiff_t>(q) * ldx + kLanes * p);
+      x -= s[q] * vp;
+    }
+  }
+}
+
+/// b[o, o + m) <- e_k - M_k y_{<k}: the level's targets in its coordinates (eq. 31), in place.
+void levelTargets(Workspace& ws, int o, int m, int c0) {
+  const double* const M = ws.eq_M.data();
+  const double* const y = ws.eq_y.data();
+  double* const b = ws.eq_b.data();
+  const int ldr = ws.eq_ldr;
+  for (int pk = 0; pk < packets(m) && c0 > 0; ++pk) {
+    Packet s0 = ConstPacketMap(b + o + kLanes * pk), s1 = Packet::Zero();
+    int c = 0;
+    for (; c + 1 < c0; c += 2) {
+      s0 -= y[c] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c) * ldr);
+      s1 -= y[c + 1] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c + 1) * ldr);
+    }
+    if (c < c0) s0 -= y[c] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c) * ldr);
+    s0 += s1;
+    const int valid = std::min(kLanes, m - kLanes * pk);
+    for (int l = 0; l < valid; ++l) b[o + kLanes * pk + l] = s0[l];
+  }
+}
+
+/// The last level (no rows below it) when it has at least as many rows as free
+/// columns: its least squares min ||D z - t||, D = M_k[:, c0:] (m x nf), t its
+/// targets, by a Householder QR from the left, D = Q [R; 0], z = R^{-1} (Q^T t)_{0:nf},
+/// written to y[c0, n). As in buildBlock's left QR (decomposition.cpp,
+/// factorizeByLeftQr): a level that takes every free column needs no choice of
+/// its columns of Y, so the level forms no reflection of Y (no V, no T, nothing
+/// for u's recovery), no row-by-row reduction and no fold of its m - nf
+/// dependent rows into L; nothing after it reads them (the multipliers of a
+/// level read the levels above it only). Returns false, with M and b untouched,
+/// when a pivot is not clearly above the rank threshold (kLeftQrPivotMargin): the
+/// row-wise reduction then decides the rank. D and t are reduced in ws.eq_X.
+bool lastLevelByLeftQr(Workspace& ws, int o, int m, int c0, double threshold) {
+  const int nf = ws.n - c0;
+  const int ldr = ws.eq_ldr;
+  const int ldx = (m + 2 * kLanes - 2) / kLanes * kLanes;  // >= m + kLanes - 1: a packet from any row fits
+  double* const X = ws.eq_X.data();
+  double max_norm = 0.0;
+  for (int i = 0; i < m; ++i) max_norm = std::max(max_norm, ws.rows[o + i].norm);
+  const double safe = kLeftQrPivotMargin * threshold * std::max(1.0, max_norm);
+  // Columns 0..nf-1: D; column nf: t. The rows past m are zero, so that the
+  // packets' extra lanes add nothing to the dots and stay zero in the updates.
+  for (int c = 0; c <= nf; ++c) {
+    const double* src = c < nf ? ws.eq_M.data() + o + static_cast<std::ptrdiff_t>(c0 + c) * ldr : ws.eq_b.data() + o;
+    double* dst = X + static_cast<std::ptrdiff_t>(c) * ldx;
+    std::copy(src, src + m, dst);
+    std::fill(dst + m, dst + ldx, 0.0);
+  }
+  double* const d = ws.eq_d.data();  // >= n + 1 entries
+  for (int j = 0; j < nf; ++j) {
+    double* xj = X + static_cast<std::ptrdiff_t>(j) * ldx;
+    double* v = xj + j + 1;  // the reflection's vector below its leading 1
+    const int np = packets(m - j - 1);
+    Packet s0 = Packet::Zero(), s1 = Packet::Zero();
+    int p = 0;
+    for (; p + 1 < np; p += 2) {
+      const Packet a = ConstPacketMap(v + kLanes * p), bb = ConstPacketMap(v + kLanes * (p + 1));
+      s0 += a.cwiseProduct(a);
+      s1 += bb.cwiseProduct(bb);
+    }
+    if (p < np) s0 += ConstPacketMap(v + kLanes * p).cwiseProduct(ConstPacketMap(v + kLanes * p));
+    const double sigma = (s0 + s1).sum();
+    const double alpha = xj[j];
+    double beta = alpha, tau = 0.0;
+    if (sigma > 0.0) {
+      const double rho = std::sqrt(alpha * alpha + sigma);
+      beta = alpha >= 0 ? -rho : rho;
+      tau = (beta - alpha) / beta;
+      const double scale = 1.0 / (alpha - beta);
+      for (int q = 0; q < np; ++q) PacketMap(v + kLanes * q) *= scale;
+    }
+    if (!(std::abs(beta) > safe)) return false;
+    xj[j] = beta;
+    if (tau == 0.0) continue;
+    // Columns j+1 .. nf (the targets last): x <- (I - tau [1; v][1; v]^T) x.
+    inGroups<4>(nf - j, [&](int q0, auto w) {
+      constexpr int C = decltype(w)::value;
+      double* xc = X + static_cast<std::ptrdiff_t>(j + 1 + q0) * ldx;
+      dotColumns<C>(v, xc + j + 1, ldx, np, d);
+      for (int q = 0; q < C; ++q) {
+        d[q] = tau * (d[q] + xc[static_cast<std::ptrdiff_t>(q) * ldx + j]);
+        xc[static_cast<std::ptrdiff_t>(q) * ldx + j] -= d[q];
+      }
+      axpyColumns<C>(xc + j + 1, ldx, v, np, d);
+    });
+  }
+  // R z = (Q^T t)_{0:nf}, by back substitution on R's rows (stride ldx).
+  double* const y = ws.eq_y.data() + c0;
+  const double* qt = X + static_cast<std::ptrdiff_t>(nf) * ldx;
+  for (int j = nf - 1; j >= 0; --j) {
+    double s = qt[j];
+    for (int c = j + 1; c < nf; ++c) s -= X[j + static_cast<std::ptrdiff_t>(c) * ldx] * y[c];
+    y[j] = s / X[j + static_cast<std::ptrdiff_t>(j) * ldx];
+  }
+  return true;
+}
+
 }  // namespace
 
 Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
@@ -280,6 +390,7 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
   auto at = [&](int g, int c) -> double& { return M[g + static_cast<std::ptrdiff_t>(c) * ldr]; };
 
   int c0 = 0;  // columns (coordinates) fixed by the levels above
+  ws.eq_reflected = -1;  // set by the last level's left QR
   for (int k = 0; k < ws.levels; ++k) {
     const int o = ws.level_offset[k];
     const int m = ws.level_rows[k];
@@ -293,6 +404,15 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     B.r = 0;
     if (m == 0) continue;
     const int nf = n - c0;
+    // Targets of the level in its coordinates: e_k - M_k y_{<k} (eq. 31), in place in b.
+    // They read the columns < c0 only, which the level's own reduction leaves as they are.
+    levelTargets(ws, o, m, c0);
+    if (o + m == total && nf > 0 && m >= nf && lastLevelByLeftQr(ws, o, m, c0, threshold)) {
+      B.r = nf;
+      ws.eq_reflected = c0;
+      c0 = n;
+      continue;
+    }
     double* const Mc0 = M + static_cast<std::ptrdiff_t>(c0) * ldr;  // column c0
     // Row-wise reduction of the level (eq. 19), rank decided row by row: each
     // reflection is applied at once to the level's next rows.
@@ -365,19 +485,6 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
         for (; pk + 2 <= np; pk += 2) applyToRowPackets<2>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
       for (; pk < np; ++pk) applyToRowPackets<1>(H, r, Mc0 + first + kLanes * pk, ldr, XV, W);
     }
-    // Targets of the level in its coordinates: e_k - M_k y_{<k} (eq. 31), in place in b.
-    for (int pk = 0; pk < packets(m) && c0 > 0; ++pk) {
-      Packet s0 = ConstPacketMap(b + o + kLanes * pk), s1 = Packet::Zero();
-      int c = 0;
-      for (; c + 1 < c0; c += 2) {
-        s0 -= y[c] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c) * ldr);
-        s1 -= y[c + 1] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c + 1) * ldr);
-      }
-      if (c < c0) s0 -= y[c] * ConstPacketMap(M + o + kLanes * pk + static_cast<std::ptrdiff_t>(c) * ldr);
-      s0 += s1;
-      const int valid = std::min(kLanes, m - kLanes * pk);
-      for (int l = 0; l < valid; ++l) b[o + kLanes * pk + l] = s0[l];
-    }
     // W order (L rows, then N rows): the level's own columns and targets, by rows.
     const int nN = static_cast<int>(ws.nrows.size());
     int* const order = ws.eq_lrow.data() + o;
@@ -448,13 +555,14 @@ Status solveEqualityOnly(Workspace& ws, const SolverOptions& options) {
     c0 += r;
   }
   ws.eq_rank = c0;
+  if (ws.eq_reflected < 0) ws.eq_reflected = c0;
   // u = Y y, Y = H_0 H_1 ... H_{c0-1}: the coordinates beyond c0 stay 0 (minimum norm).
   // Level by level, last first: y[c0:] -= V_k T_k V_k^T y[c0:].
   std::fill(y + c0, y + ld, 0.0);
   for (int k = ws.levels - 1; k >= 0; --k) {
     const Block& B = ws.blocks[2 * k + 1];
     const int r = B.r, ck = B.c0;
-    if (r == 0) continue;
+    if (r == 0 || ck >= ws.eq_reflected) continue;  // a left QR's coordinates are u's as they are
     const double* Vk = V + static_cast<std::ptrdiff_t>(ck) * ld + ck;
     const double* Tk = T + static_cast<std::ptrdiff_t>(ck) * ld + ck;
     const int np = packets(n - ck);
@@ -520,8 +628,10 @@ void equalityMultipliers(Workspace& ws, int k, Eigen::Ref<Eigen::VectorXd> lambd
   wk -= Lk.lb;
   ws.g.noalias() = Lk.A.transpose() * wk;
   ws.g = -ws.g;
-  // g_y = Y^T g = H_{r-1} ... H_0 g
-  for (int pp = 0; pp < ws.eq_rank; ++pp) {
+  // g_y = Y^T g = H_{r-1} ... H_0 g, on the coordinates the levels above k read
+  // (< c0 of level k): H_p changes coordinates >= p only.
+  const int reflected = std::min(ws.eq_reflected, ws.blocks[2 * k + 1].c0);
+  for (int pp = 0; pp < reflected; ++pp) {
     auto v = ws.eq_V.col(pp).segment(pp, n - pp);
     auto x = ws.g.tail(n - pp);
     const double d = v.dot(x);

@@ -157,6 +157,7 @@ bool Workspace::resize(const Problem& p) {
     eq_f.setZero(cap_total + kEqLanes);
     eq_F.setZero(cap_total, n);
     eq_lrow.assign(cap_total, 0);
+    eq_X.setZero(static_cast<Eigen::Index>(cap_max_level + 2 * kEqLanes) * (n + 1));
     const int max_slots = std::max(cap_total, n);
     ib_X.resize(max_slots, n);
     ib_C.resize(static_cast<Eigen::Index>(max_slots) * n);

@@ -167,6 +167,13 @@ class Workspace {
   Eigen::VectorXd eq_y;   ///< y, then u (eq_ld, zero beyond the rank)
   std::vector<int> eq_lrow;  ///< per level, its rows in W order: L rows (offset + p), then N rows
   int eq_rank = 0;
+  /// The last level's coordinates and targets for its QR from the left
+  /// (lastLevelByLeftQr): column-major, nf + 1 columns of a stride that covers
+  /// a packet from any of the level's rows, zero beyond them.
+  Eigen::VectorXd eq_X;
+  /// Coordinates [0, eq_reflected) carry the levels' reflections (V, T); those
+  /// beyond, up to eq_rank, are the last level's, solved by its left QR.
+  int eq_reflected = 0;
 
   // --- implicit-basis replay (implicit_replay.cpp) ---
   /// The remembered active set factorised with Y kept implicit,
