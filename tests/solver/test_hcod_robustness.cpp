@@ -839,6 +839,19 @@ std::string checkMultipliers(const Problem& p, const Result& r, int* strict_sign
   return err.str();
 }
 
+/// What differs between r and the SVD recursion's solution of p (an equality
+/// stack): the violations level by level, and u (both minimum-norm); empty when
+/// they agree. The SVD recursion must solve p.
+std::string differencesFromSvdRecursion(const Problem& p, const Result& r, SvdRecursionSolver& svd) {
+  const Result ref = svd.solve(p);
+  if (ref.status != Status::Optimal) return "the SVD recursion did not solve it; ";
+  std::string why;
+  const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
+  if (!cmp.agree) why += "violations differ from the SVD recursion: " + cmp.message;
+  if ((r.u - ref.u).norm() > 1e-7 * (1 + ref.u.norm())) why += "u differs from the SVD recursion; ";
+  return why;
+}
+
 TEST(HcodRobustness, MultipliersSatisfyStationarityWithCorrectSigns) {
   HcodSolver cold(SolverOptions{});
   int failures = 0, checked_levels = 0, nonzero_upper = 0, nonzero_lower = 0, strict_sign_violations = 0;
@@ -1015,12 +1028,7 @@ TEST(HcodRobustness, EqualityStackMultipliersWithDependentAndConflictingRows) {
     }
     const Result& r = hcod.solve(p);
     ASSERT_EQ(r.status, Status::Optimal) << seed;
-    std::string why = checkMultipliers(p, r);
-    const Result ref = svd.solve(p);
-    ASSERT_EQ(ref.status, Status::Optimal) << seed;
-    const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
-    if (!cmp.agree) why += "violations differ from the SVD recursion: " + cmp.message;
-    if ((r.u - ref.u).norm() > 1e-7 * (1 + ref.u.norm())) why += "u differs from the SVD recursion; ";
+    const std::string why = checkMultipliers(p, r) + differencesFromSvdRecursion(p, r, svd);
     if (!why.empty() && failures++ == 0) first = "seed " + std::to_string(seed) + ": " + why;
   }
   EXPECT_EQ(failures, 0) << first;
@@ -1092,11 +1100,7 @@ TEST(HcodRobustness, EqualityStackWhoseLastLevelTakesEveryFreeColumn) {
     if (const KktReport report = checkKkt(p, r.u, kkt); !report.pass) why += "KKT certificate fails: " + report.summary();
     if (svd_reliable) {
       ++compared;
-      const Result ref = svd.solve(p);
-      ASSERT_EQ(ref.status, Status::Optimal) << seed;
-      const ViolationComparison cmp = compareViolations(p, r.w, ref.w);
-      if (!cmp.agree) why += "violations differ from the SVD recursion: " + cmp.message;
-      if ((r.u - ref.u).norm() > 1e-7 * (1 + ref.u.norm())) why += "u differs from the SVD recursion; ";
+      why += differencesFromSvdRecursion(p, r, svd);
     }
     if (!why.empty() && failures++ == 0) first = "seed " + std::to_string(seed) + ": " + why;
   }
