@@ -34,7 +34,6 @@ const char* kUsage =
 // A reader and its listener, kept alive together.
 struct Recording {
   virtual ~Recording() = default;
-  virtual uint64_t samples() const = 0;
 };
 template <class Msg>
 struct TypedRecording : Recording {
@@ -44,7 +43,6 @@ struct TypedRecording : Recording {
                fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
                                                   << fdds::StatusMask::liveliness_changed()) {}
   ~TypedRecording() override { reader.get()->set_listener(nullptr); }
-  uint64_t samples() const override { return listener.samples(); }
   TopicRecorder<Msg> listener;
   dds::Reader<Msg> reader;
 };
@@ -134,12 +132,13 @@ int run(int argc, char** argv) {
       }
       sink.flush();
     }
-    // Per topic ("robot_state 200, task_targets 0"): an empty topic is seen in the exit line.
-    std::string per_topic;
-    for (size_t i = 0; i < topics.size(); ++i)
-      per_topic += (i ? ", " : "") + topics[i] + " " + std::to_string(recordings[i]->samples());
     recordings.clear();  // no more callbacks into the sink
     sink.flush();
+    // Per topic ("robot_state 200, task_targets 0"): an empty topic is seen in the exit line.
+    // Read from the sink once its writers are gone, so that they add up to the total.
+    std::string per_topic;
+    for (size_t i = 0; i < topics.size(); ++i)
+      per_topic += (i ? ", " : "") + topics[i] + " " + std::to_string(sink.count(topics[i]));
     const uint64_t n = sink.count();
     if (max_samples > 0 && n < max_samples && !shutdown_requested()) {
       log::error("only ", n, " of ", max_samples, " sample(s) within ", duration_s, " s (", per_topic, ")");

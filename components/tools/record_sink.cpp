@@ -8,6 +8,7 @@ void RecordSink::write(const std::string& topic, const std::string& json) {
     std::lock_guard<std::mutex> lock(mutex_);
     std::fprintf(out_, "{\"topic\":\"%s\",\"t\":%.6f,\"data\":%s}\n", topic.c_str(), t, json.c_str());
     ++count_;
+    ++per_topic_[topic];  // a new node only at a topic's first sample
   }
   changed_.notify_all();
 }
@@ -20,6 +21,12 @@ void RecordSink::flush() {
 uint64_t RecordSink::count() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return count_;
+}
+
+uint64_t RecordSink::count(const std::string& topic) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = per_topic_.find(topic);
+  return it == per_topic_.end() ? 0 : it->second;
 }
 
 bool RecordSink::wait_count(uint64_t n, std::chrono::milliseconds timeout) {

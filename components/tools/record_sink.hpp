@@ -2,11 +2,11 @@
 // system clock, s), "data" (hqp_dds/json.hpp)}, written by the DDS threads under a lock.
 #pragma once
 
-#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <mutex>
 #include <string>
 
@@ -26,6 +26,9 @@ class RecordSink {
   void write(const std::string& topic, const std::string& json);
   void flush();
   uint64_t count() const;
+  // The samples of one topic so far, counted with count() under one lock: once no reader
+  // writes any more, the topics' counts add up to count().
+  uint64_t count(const std::string& topic) const;
   // Until count() >= n or the timeout; returns count() >= n.
   bool wait_count(uint64_t n, std::chrono::milliseconds timeout);
 
@@ -34,6 +37,7 @@ class RecordSink {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   uint64_t count_ = 0;
+  std::map<std::string, uint64_t> per_topic_;
 };
 
 // The listener of one topic: takes every sample and hands its JSON to the sink, and logs one
@@ -49,7 +53,6 @@ class TopicRecorder : public eprosima::fastdds::dds::DataReaderListener {
     while (reader->take_next_sample(&sample_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) {
         sink_.write(topic_, dds::to_json(sample_));
-        samples_.fetch_add(1, std::memory_order_relaxed);
       }
     }
   }
@@ -65,13 +68,11 @@ class TopicRecorder : public eprosima::fastdds::dds::DataReaderListener {
     if (s.not_alive_count_change > 0)
       log::warn(topic_, ": writer not alive, lost its liveliness (", s.alive_count, " alive)");
   }
-  uint64_t samples() const { return samples_.load(std::memory_order_relaxed); }
 
  private:
   RecordSink& sink_;
   std::string topic_;
   Msg sample_;
-  std::atomic<uint64_t> samples_{0};
 };
 
 }  // namespace hqp::tools

@@ -41,6 +41,11 @@ seqs = [l["data"]["seq"] for l in lines]
 assert all(b > a for a, b in zip(seqs, seqs[1:])), "seq not increasing"
 print("robot_state: %d samples, seq %d..%d, %d gap(s)" % (len(seqs), seqs[0], seqs[-1], seqs[-1] - seqs[0] + 1 - len(seqs)))
 PY
+# The exit line counts what the file holds, in all and per topic, although robot_state went on
+# publishing while the recorder stopped.
+n=$(wc -l < "$WORK/state.jsonl")
+grep -qF "recorded $n sample(s) (robot_state $n)" "$WORK/record.log" ||
+  fail "recorder exit line: $n lines in the file, $(grep -F 'recorded' "$WORK/record.log")"
 
 # hqp-target: a recorder on task_targets gets the latched target; hqp-target exits 0 once the
 # recorder acknowledged it.
