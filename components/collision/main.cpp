@@ -1,8 +1,7 @@
 // collision: self-collision and obstacle distance inequalities (velocity dampers) of the robot
 // state, published as one constraint block for a configured priority level. docs/components.md.
-#include <iostream>
 
-#include "cli_args.hpp"
+#include "node_command_line.hpp"
 #include "hqp_dds/realtime.hpp"
 #include "collision_config.hpp"
 #include "collision_node.hpp"
@@ -59,8 +58,6 @@ void apply_flags(tools::CliArgs& args, CollisionConfig& cfg) {
   check_collision_config(cfg);
 }
 
-std::chrono::nanoseconds from_ms(double ms) { return std::chrono::nanoseconds(static_cast<long long>(ms * 1e6)); }
-
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -69,23 +66,12 @@ int run(int argc, char** argv) {
   dds::DdsOptions opts;
   CollisionConfig cfg;
   dds::RealtimeOptions realtime;
-  try {
-    std::vector<std::string> rest = dds::parse_dds_flags(argc, argv, opts);
-    realtime = dds::parse_realtime_flags(rest);
-    tools::CliArgs args(rest);
-    if (args.flag("--help", "-h")) {
-      std::cout << kUsage << dds::realtime_flags_help() << dds::dds_flags_help();
-      return 0;
-    }
+  auto parse_own = [&](tools::CliArgs& args) {
     if (auto file = args.value("--config")) load_collision_config(*file, cfg);
     apply_flags(args, cfg);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "collision: " << e.what() << " (see --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    log::error(e.what());
-    return 2;
-  }
+  };
+  const int rc = tools::parse_node_command_line("collision", argc, argv, kUsage, opts, realtime, parse_own);
+  if (rc >= 0) return rc;
 
   try {
     const geometry::Model model = geometry::loadModel(cfg.urdf, {cfg.free_flyer});
@@ -101,7 +87,7 @@ int run(int argc, char** argv) {
     DamperBlockBuilder builder(model, collision, cfg.damper, {cfg.block_id, cfg.level, cfg.level_name},
                                DamperRows{cfg.plane_rows, cfg.plane});
 
-    const dds::StreamTiming timing{from_ms(cfg.deadline_ms), from_ms(cfg.lease_ms)};
+    const dds::StreamTiming timing = tools::stream_timing_ms(cfg.deadline_ms, cfg.lease_ms);
     dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant participant(opts, "collision");
     dds::Writer<msg::ConstraintBlock> writer(

@@ -1,10 +1,9 @@
 // robot_state: the robot's state on the DDS graph. Simulation mode integrates the commanded
 // velocity at a fixed rate; see docs/components.md (flags, config, relay mode for a real robot).
-#include <iostream>
 #include <memory>
 #include <sstream>
 
-#include "cli_args.hpp"
+#include "node_command_line.hpp"
 #include "hqp_dds/realtime.hpp"
 #include "control_loop.hpp"
 #include "hqp/geometry/srdf.hpp"
@@ -79,10 +78,6 @@ void apply_flags(tools::CliArgs& args, RobotStateConfig& cfg) {
   }
 }
 
-std::chrono::nanoseconds from_ms(double ms) {
-  return std::chrono::nanoseconds(static_cast<long long>(ms * 1e6));  // ms <= 1e9: apply_flags
-}
-
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -91,23 +86,12 @@ int run(int argc, char** argv) {
   dds::DdsOptions opts;
   RobotStateConfig cfg;
   dds::RealtimeOptions realtime;
-  try {
-    std::vector<std::string> rest = dds::parse_dds_flags(argc, argv, opts);
-    realtime = dds::parse_realtime_flags(rest);
-    tools::CliArgs args(rest);
-    if (args.flag("--help", "-h")) {
-      std::cout << kUsage << dds::realtime_flags_help() << dds::dds_flags_help();
-      return 0;
-    }
+  auto parse_own = [&](tools::CliArgs& args) {
     if (auto file = args.value("--config")) load_robot_state_config(*file, cfg);
     apply_flags(args, cfg);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "robot_state: " << e.what() << " (see --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    log::error(e.what());
-    return 2;
-  }
+  };
+  const int rc = tools::parse_node_command_line("robot_state", argc, argv, kUsage, opts, realtime, parse_own);
+  if (rc >= 0) return rc;
 
   try {
     if (cfg.mode != "simulation") {
@@ -126,7 +110,7 @@ int run(int argc, char** argv) {
               cfg.initial_posture.empty() ? "neutral" : cfg.initial_posture);
     SimulatedRobot robot(model, q0, 1.0 / cfg.rate_hz);
 
-    const dds::StreamTiming timing{from_ms(cfg.deadline_ms), from_ms(cfg.lease_ms)};
+    const dds::StreamTiming timing = tools::stream_timing_ms(cfg.deadline_ms, cfg.lease_ms);
     CommandInput commands(layout);  // outlives the reader that calls it
     dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant participant(opts, "robot_state");

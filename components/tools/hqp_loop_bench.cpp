@@ -14,12 +14,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <mutex>
 #include <unordered_map>
 #include <vector>
 
-#include "cli_args.hpp"
+#include "node_command_line.hpp"
 #include "hqp_dds/endpoints.hpp"
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/qos.hpp"
@@ -115,14 +114,7 @@ int run(int argc, char** argv) {
   dds::DdsOptions opts;
   double duration_s = 60, rate = 1000, wait_s = 20;
   dds::RealtimeOptions realtime;
-  try {
-    std::vector<std::string> rest = dds::parse_dds_flags(argc, argv, opts);
-    realtime = dds::parse_realtime_flags(rest);
-    CliArgs args(rest);
-    if (args.flag("--help", "-h")) {
-      std::cout << kUsage << dds::realtime_flags_help() << dds::dds_flags_help();
-      return 0;
-    }
+  const int rc = parse_node_command_line("hqp-loop-bench", argc, argv, kUsage, opts, realtime, [&](CliArgs& args) {
     duration_s = args.number("--duration", 60);
     rate = args.number("--rate", 1000);
     wait_s = args.number("--wait", 20);
@@ -130,10 +122,8 @@ int run(int argc, char** argv) {
     hqp::cli::require_in("--duration", duration_s, hqp::cli::above(0, 1e9), "s");
     hqp::cli::require_in("--rate", rate, hqp::cli::above(0, 1e6), "Hz");
     hqp::cli::require_in("--wait", wait_s, hqp::cli::within(0, 1e9), "s");
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "hqp-loop-bench: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  });
+  if (rc >= 0) return rc;
   try {
     dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant p(opts, "hqp-loop-bench");
