@@ -2,10 +2,13 @@
 # The TALOS graph at 1 kHz (robot_state + collision + hqp_solver, latest-sample mode) for
 # --duration seconds (default 60) while the right-hand target alternates between two points
 # every 2 s, measured by hqp-loop-bench (end-to-end latency state -> command, solver / transport /
-# collision shares, missed cycles), plus robot_state's own missed-cycle count.
+# collision shares, missed cycles), plus robot_state's own missed-cycle count. First, with no
+# graph running, hqp-timer-probe on every CPU at once: the periods an empty 1 kHz loop misses on
+# this machine, the floor under the graph's missed cycles.
 #
-# usage: launch_scripts/bench_loop.sh [--duration S] [--domain N] [--profile P] [--run-dir DIR]
-#                                     [--rt] [--mlockall]
+# usage: launch_scripts/bench_loop.sh [--duration S] [--probe S] [--domain N] [--profile P]
+#                                     [--run-dir DIR] [--rt] [--mlockall]
+#   --probe S     seconds of hqp-timer-probe before the graph (default 10; 0: none)
 #   --profile P   hqp_local (default: UDP on 127.0.0.1), hqp_udp_loopback or hqp_shm_only
 #   --rt          real-time scheduling: every process gets --rt-priority (SCHED_FIFO): robot_state
 #                 80, hqp_solver 70, hqp-loop-bench 65 (below the solver it measures), collision 60 (HQP_RT_PRIORITIES="RS BENCH
@@ -18,6 +21,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${HQP_BIN_DIR:-$root/build/bin}"
 cfg="$root/components/config"
 duration=60
+probe=10
 domain="${HQP_DOMAIN_ID:-110}"
 profile="${HQP_DDS_PROFILE:-hqp_local}"
 run_dir=""
@@ -26,12 +30,13 @@ mlock=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration="$2"; shift 2 ;;
+    --probe) probe="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --profile) profile="$2"; shift 2 ;;
     --run-dir) run_dir="$2"; shift 2 ;;
     --rt) rt=1; shift ;;
     --mlockall) mlock=1; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "bench_loop: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -60,6 +65,21 @@ if [ "$rt" = 1 ]; then
   echo "bench_loop: --rt: SCHED_FIFO robot_state $p_rs, hqp-loop-bench $p_bench, hqp_solver $p_solver," \
        "collision $p_coll$([ "$mlock" = 1 ] && echo ", mlockall"); RT throttling" \
        "$(cat /proc/sys/kernel/sched_rt_runtime_us 2>/dev/null)/$(cat /proc/sys/kernel/sched_rt_period_us 2>/dev/null) us"
+fi
+
+# The machine alone: one probe per CPU, at robot_state's priority (the graph's highest).
+if [ "$probe" != 0 ]; then
+  probe_rt=()
+  [ "$rt" = 1 ] && probe_rt=("${rt_rs[@]}")
+  probe_pids=()
+  for c in $(seq 0 $(($(nproc) - 1))); do
+    taskset -c "$c" "$bin/hqp-timer-probe" --duration "$probe" "${probe_rt[@]}" >"$run_dir/probe_cpu$c.txt" 2>&1 &
+    probe_pids+=($!)
+  done
+  for p in "${probe_pids[@]}"; do wait "$p" || echo "bench_loop: hqp-timer-probe failed (see $run_dir)" >&2; done
+  for c in $(seq 0 $(($(nproc) - 1))); do
+    grep -v "INFO\|WARN" "$run_dir/probe_cpu$c.txt" | sed "1s/^hqp-timer-probe:/bench_loop: no graph, CPU $c:/; 2,\$s/^/  /"
+  done
 fi
 
 pids=()

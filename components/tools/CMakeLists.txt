@@ -21,3 +21,8 @@ target_link_libraries(hqp-target PRIVATE hqp_dds_common)
 # hqp-loop-bench: latency of a running graph from its stamps and diagnostics (bench_loop.sh).
 add_executable(hqp-loop-bench hqp_loop_bench.cpp)
 target_link_libraries(hqp-loop-bench PRIVATE hqp_dds_common)
+
+# hqp-timer-probe: the wake-up lateness of an empty periodic loop, the machine's own floor under
+# the graph's missed cycles (bench_loop.sh runs it first). No DDS traffic.
+add_executable(hqp-timer-probe hqp_timer_probe.cpp)
+target_link_libraries(hqp-timer-probe PRIVATE hqp_dds_common)

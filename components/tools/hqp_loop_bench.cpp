@@ -8,7 +8,8 @@
 //   collision:          block reception (here) - block stamp (the state's), i.e. state transport +
 //                       distance computation + block transport (parallel to the solver in latest mode);
 //   missed cycles:      states never answered by a command, state periods > 1.5 nominal periods,
-//                       and state sequence gaps seen here.
+//                       and state sequence gaps seen here; the misses grouped into events (runs
+//                       less than 10 periods apart: one stall each, miss_events.hpp).
 // Same host only (one system clock). Usage: hqp-loop-bench --help.
 #include <algorithm>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "miss_events.hpp"
 #include "node_command_line.hpp"
 #include "hqp_dds/endpoints.hpp"
 #include "hqp_dds/log.hpp"
@@ -104,6 +106,31 @@ Stats stats(std::vector<double> v) {
 }
 void row(const char* name, const Stats& s) {
   std::printf("  %-34s %9.1f %9.1f %9.1f %9zu\n", name, s.median * 1e6, s.p99 * 1e6, s.max * 1e6, s.n);
+}
+
+/// Misses less than this many periods apart are one event (one stall).
+constexpr double kMissEventGap = 10;
+
+/// One line for the events, then the largest ones (at most 12), in time order: a period in
+/// their times points at its cause (a timer of the machine, of a process, of the scenario).
+void printMissEvents(const std::vector<MissEvent>& events, double T) {
+  if (events.empty()) return;
+  size_t with_late = 0;
+  for (const MissEvent& e : events) with_late += e.longest_period > 0;
+  std::printf("  missed cycles in %zu event(s) (misses < %.0f periods apart); %zu with a late state period: "
+              "robot_state, the graph's highest priority, was late itself\n",
+              events.size(), kMissEventGap, with_late);
+  std::vector<MissEvent> largest = events;
+  std::stable_sort(largest.begin(), largest.end(),
+                   [](const MissEvent& a, const MissEvent& b) { return a.misses > b.misses; });
+  largest.resize(std::min<size_t>(largest.size(), 12));
+  std::sort(largest.begin(), largest.end(), [](const MissEvent& a, const MissEvent& b) { return a.start < b.start; });
+  for (const MissEvent& e : largest) {
+    std::printf("    at %7.3f s: %zu miss(es) over %.1f ms", e.start, e.misses, (e.end - e.start) * 1e3);
+    if (e.longest_period > 0)
+      std::printf(", state period up to %.2f ms (%.1f T)", e.longest_period * 1e3, e.longest_period / T);
+    std::printf("\n");
+  }
 }
 
 }  // namespace
@@ -202,16 +229,23 @@ int run(int argc, char** argv) {
     for (const Rec& r : B) coll.push_back(r.rx - r.stamp);
     size_t late = 0, gaps = 0, unanswered = 0;
     const double T = 1.0 / rate;
+    std::vector<Miss> misses;
     for (size_t i = 1; i < S.size(); ++i) {
       const double dt = S[i].stamp - S[i - 1].stamp;
       period.push_back(dt);
-      if (dt > 1.5 * T) ++late;
+      if (dt > 1.5 * T) {
+        ++late;
+        misses.push_back({S[i].stamp - S.front().stamp, dt});
+      }
       if (S[i].seq != S[i - 1].seq + 1) gaps += S[i].seq - S[i - 1].seq - 1;
     }
     for (const Rec& r : S) {
       state_rx.push_back(r.rx - r.stamp);
       // The last states of the window may be answered after it closed.
-      if (r.stamp < S.back().stamp - 0.05 && cmd_rx.find(r.seq) == cmd_rx.end()) ++unanswered;
+      if (r.stamp < S.back().stamp - 0.05 && cmd_rx.find(r.seq) == cmd_rx.end()) {
+        ++unanswered;
+        misses.push_back({r.stamp - S.front().stamp, 0.0});
+      }
     }
 
     const Stats se2e = stats(e2e), scyc = stats(cycle), ssol = stats(solve), str = stats(transport);
@@ -233,6 +267,7 @@ int run(int argc, char** argv) {
                 S.size(), C.size(), holds, unanswered, late, gaps);
     std::printf("  target p99 < 1000 us: %s; missed cycles (unanswered + late): %zu\n",
                 se2e.p99 < 1e-3 ? "met" : "NOT met", unanswered + late);
+    printMissEvents(groupMisses(misses, kMissEventGap * T), T);
     return 0;
   } catch (const std::exception& e) {
     log::error(e.what());

@@ -38,6 +38,17 @@ add_test(NAME dds_hqp_topic
 add_test(NAME tools_bad_number_flags
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_number_flags.sh ${CMAKE_BINARY_DIR}/bin)
 
+# hqp-loop-bench's grouping of missed cycles into events (a header of components/tools, no DDS).
+add_executable(test_miss_events test_miss_events.cpp)
+target_include_directories(test_miss_events PRIVATE ${CMAKE_SOURCE_DIR}/components/tools)
+target_link_libraries(test_miss_events PRIVATE GTest::gtest_main)
+add_test(NAME tools_miss_events COMMAND test_miss_events)
+set_tests_properties(tools_miss_events PROPERTIES LABELS components)
+
+# hqp-timer-probe runs and reports its periods (what it measures is the machine's, not checked).
+add_test(NAME tools_timer_probe COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_timer_probe.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(tools_timer_probe PROPERTIES LABELS components TIMEOUT 30)
+
 # hqp-run-summary names the file and line of a recording it cannot use.
 add_test(NAME tools_run_summary_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_summary_input.sh ${CMAKE_BINARY_DIR}/bin

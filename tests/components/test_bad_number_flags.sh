@@ -60,4 +60,7 @@ check 2 --duration "must be in [0, 1e9] s, got -1" "$BIN/hqp-topic" list --durat
 check 1 --repeat x "$BIN/hqp-solve" --repeat x
 check 2 --repeat 5x "$BIN/hqp-bench" --repeat 5x
 check 2 --iterations x "$BIN/hqp-geometry-bench" --iterations x
+check 2 --duration "must be in (0, 1e6] s, got -1" "$BIN/hqp-timer-probe" --duration -1
+check 2 --period-us "must be in [50, 1e6] us, got 10" "$BIN/hqp-timer-probe" --period-us 10
+check 2 --period-us abc "$BIN/hqp-timer-probe" --period-us abc
 exit $((failures > 0))

@@ -1,0 +1,103 @@
+// hqp-timer-probe: what the machine itself gives a periodic real-time thread, with no graph
+// running. One thread sleeps to absolute deadlines every --period-us (clock_nanosleep on
+// CLOCK_MONOTONIC, as robot_state's loop does) for --duration seconds, and counts how late it
+// wakes. On a virtual machine whose vCPUs are descheduled by the host, even this empty loop
+// misses periods: those misses are the floor under any "no missed cycle" figure of the graph
+// (launch_scripts/bench_loop.sh runs this first). No DDS participant is created.
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli_args.hpp"
+#include "hqp_cli/parse.hpp"
+#include "hqp_dds/log.hpp"
+#include "hqp_dds/realtime.hpp"
+#include "miss_events.hpp"
+
+namespace hqp::tools {
+namespace {
+
+const char* kUsage =
+    "usage: hqp-timer-probe [--duration S] [--period-us P] [--rt-priority N] [--mlockall]\n"
+    "  --duration S    how long to probe (default 10)\n"
+    "  --period-us P   the period (default 1000: a 1 kHz control loop)\n"
+    "Prints the wake-up lateness of an empty periodic loop (median, p99, max) and the periods it\n"
+    "missed (woken more than half a period late), grouped into events as hqp-loop-bench does.\n"
+    "Run it pinned (taskset -c N) and with the priority of the loop it stands for.\n"
+    "Exit 0, 2 on bad arguments.\n\n";
+
+double monotonicNow() {
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  log::set_program("hqp-timer-probe");
+  double duration_s = 10, period_us = 1000;
+  dds::RealtimeOptions realtime;
+  try {
+    std::vector<std::string> rest(argv + 1, argv + argc);
+    realtime = dds::parse_realtime_flags(rest);
+    CliArgs args(rest);
+    if (args.flag("--help", "-h")) {
+      std::printf("%s%s", kUsage, dds::realtime_flags_help());
+      return 0;
+    }
+    duration_s = args.number("--duration", duration_s);
+    period_us = args.number("--period-us", period_us);
+    if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
+    hqp::cli::require_in("--duration", duration_s, hqp::cli::above(0, 1e6), "s");
+    hqp::cli::require_in("--period-us", period_us, hqp::cli::within(50, 1e6), "us");
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "hqp-timer-probe: %s (see --help)\n", e.what());
+    return 2;
+  }
+  dds::apply_realtime(realtime);  // logs whether it was set
+  const double T = period_us * 1e-6;
+  const long periods = std::max(1L, std::lround(duration_s / T));
+  std::vector<double> lateness;
+  lateness.reserve(static_cast<size_t>(periods));
+  std::vector<Miss> misses;
+  const long step_ns = std::lround(period_us * 1e3);
+  timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  const double start = monotonicNow();
+  for (long i = 0; i < periods; ++i) {
+    next.tv_nsec += step_ns;
+    while (next.tv_nsec >= 1000000000L) {
+      next.tv_nsec -= 1000000000L;
+      ++next.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    const double deadline = static_cast<double>(next.tv_sec) + 1e-9 * static_cast<double>(next.tv_nsec);
+    const double now = monotonicNow();
+    const double late = std::max(0.0, now - deadline);
+    lateness.push_back(late);
+    if (late > 0.5 * T) misses.push_back({now - start, T + late});
+  }
+  std::vector<double> sorted = lateness;
+  std::sort(sorted.begin(), sorted.end());
+  auto q = [&](double p) { return sorted[std::min(sorted.size() - 1, static_cast<size_t>(std::ceil(p * sorted.size())) - 1)]; };
+  const std::vector<MissEvent> events = groupMisses(misses, 10 * T);
+  std::printf("hqp-timer-probe: %ld periods of %.0f us: wake-up lateness median %.1f us, p99 %.1f us, max %.1f us; "
+              "%zu period(s) missed (> T/2 late) in %zu event(s)\n",
+              periods, period_us, q(0.5) * 1e6, q(0.99) * 1e6, sorted.back() * 1e6, misses.size(), events.size());
+  size_t listed = 0;
+  for (const MissEvent& e : events) {
+    if (++listed > 12) break;
+    std::printf("  at %7.3f s: %zu missed over %.1f ms, woken up to %.2f ms late\n", e.start, e.misses,
+                (e.end - e.start) * 1e3, (e.longest_period - T) * 1e3);
+  }
+  return 0;
+}
+
+}  // namespace hqp::tools
+
+int main(int argc, char** argv) { return hqp::tools::run(argc, argv); }

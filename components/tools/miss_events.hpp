@@ -1,0 +1,38 @@
+// hqp-loop-bench's missed cycles grouped into events. One stall of the graph, or of the machine
+// under it, shows as a run of unanswered states and late state periods within a few periods;
+// counted one by one they do not say whether a minute had one stall or thirty. An event is a
+// run of misses each less than `gap` seconds after the previous one.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace hqp::tools {
+
+struct Miss {
+  double t = 0;             // state stamp [s]: the unanswered state's, or the late period's end
+  double late_period = 0;   // > 0: a late state period of that length [s] (robot_state itself late)
+};
+
+struct MissEvent {
+  double start = 0, end = 0;     // first and last miss [s]
+  std::size_t misses = 0;
+  double longest_period = 0;     // the longest late state period in it [s], 0 when none
+};
+
+// Sorts the misses by time and groups them; gap > 0.
+inline std::vector<MissEvent> groupMisses(std::vector<Miss> misses, double gap) {
+  std::sort(misses.begin(), misses.end(), [](const Miss& a, const Miss& b) { return a.t < b.t; });
+  std::vector<MissEvent> events;
+  for (const Miss& m : misses) {
+    if (events.empty() || m.t - events.back().end >= gap) events.push_back({m.t, m.t, 0, 0});
+    MissEvent& e = events.back();
+    e.end = m.t;
+    ++e.misses;
+    e.longest_period = std::max(e.longest_period, m.late_period);
+  }
+  return events;
+}
+
+}  // namespace hqp::tools

@@ -1,0 +1,36 @@
+// hqp-loop-bench's grouping of missed cycles into events (components/tools/miss_events.hpp).
+#include <gtest/gtest.h>
+
+#include "miss_events.hpp"
+
+namespace hqp::tools {
+namespace {
+
+TEST(MissEvents, RunsOfMissesCloserThanTheGapAreOneEvent) {
+  // Out of order on purpose: the grouping sorts. Two stalls (one with late periods of
+  // robot_state, one of unanswered states only) and an isolated miss.
+  const std::vector<Miss> misses = {
+      {10.004, 0.0},   {10.000, 0.0025}, {10.002, 0.0061}, {30.5, 0.0},
+      {47.000, 0.0},   {47.0095, 0.0},   {47.019, 0.0},
+  };
+  const std::vector<MissEvent> e = groupMisses(misses, 0.01);
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_DOUBLE_EQ(e[0].start, 10.000);
+  EXPECT_DOUBLE_EQ(e[0].end, 10.004);
+  EXPECT_EQ(e[0].misses, 3u);
+  EXPECT_DOUBLE_EQ(e[0].longest_period, 0.0061);
+  EXPECT_EQ(e[1].misses, 1u);
+  EXPECT_DOUBLE_EQ(e[1].longest_period, 0.0);
+  // Each miss is within the gap of the one before it: a chain is one event, longer than the gap.
+  EXPECT_EQ(e[2].misses, 3u);
+  EXPECT_DOUBLE_EQ(e[2].end - e[2].start, 47.019 - 47.000);
+}
+
+TEST(MissEvents, MissesExactlyTheGapApartAreSeparateEvents) {
+  const std::vector<MissEvent> e = groupMisses({{1.0, 0.0}, {1.5, 0.0}}, 0.5);
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_TRUE(groupMisses({}, 0.01).empty());
+}
+
+}  // namespace
+}  // namespace hqp::tools
