@@ -55,6 +55,12 @@ int run(int argc, char** argv) {
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
     hqp::cli::require_in("--duration", duration_s, hqp::cli::above(0, 1e6), "s");
     hqp::cli::require_in("--period-us", period_us, hqp::cli::within(50, 1e6), "us");
+    // Every period's lateness is kept (8 bytes each): at most 1e7 of them (80 MB; 2.8 h at 1 kHz).
+    if (const double n = duration_s / (period_us * 1e-6); n > 1e7) {
+      char got[32];
+      std::snprintf(got, sizeof got, "%g", n);
+      throw std::invalid_argument(std::string("--duration / --period-us: at most 1e7 periods, got ") + got);
+    }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "hqp-timer-probe: %s (see --help)\n", e.what());
     return 2;
@@ -84,7 +90,9 @@ int run(int argc, char** argv) {
   }
   std::vector<double> sorted = lateness;
   std::sort(sorted.begin(), sorted.end());
-  auto q = [&](double p) { return sorted[std::min(sorted.size() - 1, static_cast<size_t>(std::ceil(p * sorted.size())) - 1)]; };
+  auto q = [&](double p) {
+    return sorted[std::min(sorted.size() - 1, static_cast<size_t>(std::ceil(p * sorted.size())) - 1)];
+  };
   const std::vector<MissEvent> events = groupMisses(misses, 10 * T);
   std::printf("hqp-timer-probe: %ld periods of %.0f us: wake-up lateness median %.1f us, p99 %.1f us, max %.1f us; "
               "%zu period(s) missed (> T/2 late) in %zu event(s)\n",

@@ -63,4 +63,5 @@ check 2 --iterations x "$BIN/hqp-geometry-bench" --iterations x
 check 2 --duration "must be in (0, 1e6] s, got -1" "$BIN/hqp-timer-probe" --duration -1
 check 2 --period-us "must be in [50, 1e6] us, got 10" "$BIN/hqp-timer-probe" --period-us 10
 check 2 --period-us abc "$BIN/hqp-timer-probe" --period-us abc
+check 2 --duration "at most 1e7 periods, got 2e+10" "$BIN/hqp-timer-probe" --duration 1e6 --period-us 50
 exit $((failures > 0))
