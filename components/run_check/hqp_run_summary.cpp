@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hqp_cli/parse.hpp"
+#include "hqp_cli/quantile.hpp"
 #include "run_check.hpp"
 
 namespace {
@@ -31,12 +32,7 @@ const char* kUsage =
     "--feet frames (default left_sole_link,right_sole_link) and of the CoM, solver statistics.\n"
     "--json writes the figures as one JSON object. Exit 0, 1 on unreadable input, 2 on bad flags.\n";
 
-double quantile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * static_cast<double>(v.size())) - 1));
-  return v[p <= 0 ? 0 : i];
-}
+using hqp::cli::quantile;
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;

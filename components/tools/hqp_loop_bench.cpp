@@ -19,6 +19,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "hqp_cli/quantile.hpp"
 #include "miss_events.hpp"
 #include "node_command_line.hpp"
 #include "hqp_dds/endpoints.hpp"
@@ -98,9 +99,8 @@ Stats stats(std::vector<double> v) {
   s.n = v.size();
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  auto q = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * v.size())) - 1)]; };
-  s.median = q(0.5);
-  s.p99 = q(0.99);
+  s.median = cli::quantileSorted(v, 0.5);
+  s.p99 = cli::quantileSorted(v, 0.99);
   s.max = v.back();
   return s;
 }
@@ -108,10 +108,7 @@ void row(const char* name, const Stats& s) {
   std::printf("  %-34s %9.1f %9.1f %9.1f %9zu\n", name, s.median * 1e6, s.p99 * 1e6, s.max * 1e6, s.n);
 }
 
-/// Misses less than this many periods apart are one event (one stall).
-constexpr double kMissEventGap = 10;
-
-/// One line for the events, then the largest ones (at most 12), in time order: a period in
+/// One line for the events, then the largest ones (kListedMissEvents), in time order: a period in
 /// their times points at its cause (a timer of the machine, of a process, of the scenario).
 void printMissEvents(const std::vector<MissEvent>& events, double T) {
   if (events.empty()) return;
@@ -120,12 +117,7 @@ void printMissEvents(const std::vector<MissEvent>& events, double T) {
   std::printf("  missed cycles in %zu event(s) (misses < %.0f periods apart); %zu with a late state period: "
               "robot_state, the graph's highest priority, was late itself\n",
               events.size(), kMissEventGap, with_late);
-  std::vector<MissEvent> largest = events;
-  std::stable_sort(largest.begin(), largest.end(),
-                   [](const MissEvent& a, const MissEvent& b) { return a.misses > b.misses; });
-  largest.resize(std::min<size_t>(largest.size(), 12));
-  std::sort(largest.begin(), largest.end(), [](const MissEvent& a, const MissEvent& b) { return a.start < b.start; });
-  for (const MissEvent& e : largest) {
+  for (const MissEvent& e : largestEvents(events, kListedMissEvents)) {
     std::printf("    at %7.3f s: %zu miss(es) over %.1f ms", e.start, e.misses, (e.end - e.start) * 1e3);
     if (e.longest_period > 0)
       std::printf(", state period up to %.2f ms (%.1f T)", e.longest_period * 1e3, e.longest_period / T);

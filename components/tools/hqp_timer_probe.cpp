@@ -14,6 +14,7 @@
 
 #include "cli_args.hpp"
 #include "hqp_cli/parse.hpp"
+#include "hqp_cli/quantile.hpp"
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/realtime.hpp"
 #include "miss_events.hpp"
@@ -26,7 +27,8 @@ const char* kUsage =
     "  --duration S    how long to probe (default 10)\n"
     "  --period-us P   the period (default 1000: a 1 kHz control loop)\n"
     "Prints the wake-up lateness of an empty periodic loop (median, p99, max) and the periods it\n"
-    "missed (woken more than half a period late), grouped into events as hqp-loop-bench does.\n"
+    "missed (woken more than half a period late), grouped into events as hqp-loop-bench does\n"
+    "(the 12 largest listed).\n"
     "Run it pinned (taskset -c N) and with the priority of the loop it stands for.\n"
     "Exit 0, 2 on bad arguments.\n\n";
 
@@ -88,18 +90,13 @@ int run(int argc, char** argv) {
     lateness.push_back(late);
     if (late > 0.5 * T) misses.push_back({now - start, T + late});
   }
-  std::vector<double> sorted = lateness;
-  std::sort(sorted.begin(), sorted.end());
-  auto q = [&](double p) {
-    return sorted[std::min(sorted.size() - 1, static_cast<size_t>(std::ceil(p * sorted.size())) - 1)];
-  };
-  const std::vector<MissEvent> events = groupMisses(misses, 10 * T);
+  std::sort(lateness.begin(), lateness.end());
+  const std::vector<MissEvent> events = groupMisses(misses, kMissEventGap * T);
   std::printf("hqp-timer-probe: %ld periods of %.0f us: wake-up lateness median %.1f us, p99 %.1f us, max %.1f us; "
               "%zu period(s) missed (> T/2 late) in %zu event(s)\n",
-              periods, period_us, q(0.5) * 1e6, q(0.99) * 1e6, sorted.back() * 1e6, misses.size(), events.size());
-  size_t listed = 0;
-  for (const MissEvent& e : events) {
-    if (++listed > 12) break;
+              periods, period_us, cli::quantileSorted(lateness, 0.5) * 1e6, cli::quantileSorted(lateness, 0.99) * 1e6,
+              lateness.back() * 1e6, misses.size(), events.size());
+  for (const MissEvent& e : largestEvents(events, kListedMissEvents)) {
     std::printf("  at %7.3f s: %zu missed over %.1f ms, woken up to %.2f ms late\n", e.start, e.misses,
                 (e.end - e.start) * 1e3, (e.longest_period - T) * 1e3);
   }

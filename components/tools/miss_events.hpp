@@ -10,6 +10,11 @@
 
 namespace hqp::tools {
 
+/// The tools' grouping and report: misses less than this many periods apart are one event (one
+/// stall), and at most this many events are listed.
+constexpr double kMissEventGap = 10;
+constexpr std::size_t kListedMissEvents = 12;
+
 struct Miss {
   double t = 0;             // state stamp [s]: the unanswered state's, or the late period's end
   double late_period = 0;   // > 0: a late state period of that length [s] (robot_state itself late)
@@ -32,6 +37,16 @@ inline std::vector<MissEvent> groupMisses(std::vector<Miss> misses, double gap) 
     ++e.misses;
     e.longest_period = std::max(e.longest_period, m.late_period);
   }
+  return events;
+}
+
+// The `count` events with the most misses (the earlier one first among equals), in time order:
+// what a report lists when there are too many to print them all.
+inline std::vector<MissEvent> largestEvents(std::vector<MissEvent> events, std::size_t count) {
+  std::stable_sort(events.begin(), events.end(),
+                   [](const MissEvent& a, const MissEvent& b) { return a.misses > b.misses; });
+  events.resize(std::min(events.size(), count));
+  std::sort(events.begin(), events.end(), [](const MissEvent& a, const MissEvent& b) { return a.start < b.start; });
   return events;
 }
 

@@ -1,5 +1,5 @@
-// The command line of a graph process that runs until stopped (robot_state, collision): the DDS
-// flags, the real-time flags, then the process's own flags and configuration file.
+// The command line of a process on the graph (robot_state, collision, hqp-loop-bench): the DDS
+// flags, the real-time flags, then the process's own flags (and configuration file).
 #pragma once
 
 #include <chrono>

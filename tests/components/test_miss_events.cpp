@@ -26,6 +26,18 @@ TEST(MissEvents, RunsOfMissesCloserThanTheGapAreOneEvent) {
   EXPECT_DOUBLE_EQ(e[2].end - e[2].start, 47.019 - 47.000);
 }
 
+TEST(MissEvents, TheLargestEventsAreListedInTimeOrder) {
+  const std::vector<MissEvent> events = {
+      {1.0, 1.0, 1, 0}, {2.0, 2.0, 5, 0}, {3.0, 3.0, 2, 0}, {4.0, 4.0, 5, 0}, {5.0, 5.0, 2, 0}};
+  const std::vector<MissEvent> top = largestEvents(events, 3);
+  ASSERT_EQ(top.size(), 3u);
+  // The two of 5 misses, and of the two of 2 the earlier one, back in time order.
+  EXPECT_DOUBLE_EQ(top[0].start, 2.0);
+  EXPECT_DOUBLE_EQ(top[1].start, 3.0);
+  EXPECT_DOUBLE_EQ(top[2].start, 4.0);
+  EXPECT_EQ(largestEvents(events, 12).size(), events.size());
+}
+
 TEST(MissEvents, MissesExactlyTheGapApartAreSeparateEvents) {
   const std::vector<MissEvent> e = groupMisses({{1.0, 0.0}, {1.5, 0.0}}, 0.5);
   ASSERT_EQ(e.size(), 2u);
