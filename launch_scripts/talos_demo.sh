@@ -101,9 +101,13 @@ phase_wait() {  # a scenario phase: $phase seconds, checking the processes every
   for ((i = 0; i < n; i++)); do check_alive || return 1; sleep 0.2; done
 }
 
-target() {  # target X,Y,Z: one latched right_hand target, acknowledged by the solver
+# target X,Y,Z: one latched right_hand target, acknowledged by both its readers, the solver and
+# hqp-record. Acknowledged by the first one alone, the writer could exit before the recorder had
+# discovered it: the recording then lacked the target (seen once: the summary measured the hand
+# against the previous target, 0.255 m away, while the hand had reached the new one).
+target() {
   echo "talos_demo: right hand target $1"
-  "$bin/hqp-target" --task right_hand --position "$1" --wait-matched 1 --timeout 10 \
+  "$bin/hqp-target" --task right_hand --position "$1" --wait-matched 2 --timeout 10 \
     >>"$run_dir/hqp-target.log" 2>&1 || { echo "talos_demo: hqp-target failed (see $run_dir/hqp-target.log)" >&2; return 1; }
 }
 
