@@ -4,7 +4,10 @@
 # every 2 s, measured by hqp-loop-bench (end-to-end latency state -> command, solver / transport /
 # collision shares, missed cycles), plus robot_state's own missed-cycle count. First, with no
 # graph running, hqp-timer-probe on every CPU at once: the periods an empty 1 kHz loop misses on
-# this machine, the floor under the graph's missed cycles.
+# this machine, the floor under the graph's missed cycles. With --rt, during the graph's run too:
+# hqp-loop-bench runs one probe thread per CPU at SCHED_FIFO 90, above every process of the graph
+# (HQP_PROBE_PRIORITY to change it, 0: none), and says of each missed-cycle event whether a probe
+# stalled meanwhile (the machine did not run a thread above the whole graph: the machine's miss).
 #
 # usage: launch_scripts/bench_loop.sh [--duration S] [--probe S] [--domain N] [--profile P]
 #                                     [--run-dir DIR] [--rt] [--mlockall]
@@ -36,7 +39,7 @@ while [ $# -gt 0 ]; do
     --run-dir) run_dir="$2"; shift 2 ;;
     --rt) rt=1; shift ;;
     --mlockall) mlock=1; shift ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "bench_loop: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -48,7 +51,7 @@ echo "bench_loop: domain $domain, namespace bench_$$, profile $profile, $(nproc)
 echo "bench_loop: load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 # Real-time options per process (empty without --rt).
-rt_rs=() rt_bench=() rt_solver=() rt_coll=()
+rt_rs=() rt_bench=() rt_solver=() rt_coll=() machine_probe=()
 if [ "$rt" = 1 ]; then
   read -r p_rs p_bench p_solver p_coll <<<"${HQP_RT_PRIORITIES:-80 65 70 60}"
   extra=()
@@ -58,6 +61,7 @@ if [ "$rt" = 1 ]; then
   read -r -a rt_bench <<<"$(rt_flags "$p_bench")"
   read -r -a rt_solver <<<"$(rt_flags "$p_solver")"
   read -r -a rt_coll <<<"$(rt_flags "$p_coll")"
+  machine_probe=(--probe-priority "${HQP_PROBE_PRIORITY:-90}")
   if ! chrt -f 1 true 2>/dev/null; then
     echo "bench_loop: WARNING: --rt asked but SCHED_FIFO cannot be set here ($(id -un), needs root," \
          "CAP_SYS_NICE or RLIMIT_RTPRIO); the processes will log the refusal and run with the default scheduler" >&2
@@ -99,14 +103,11 @@ trap cleanup EXIT
 "$bin/hqp_solver" --stack "$cfg/talos_stack.json" "${rt_solver[@]}" >"$run_dir/hqp_solver.log" 2>&1 & pids+=($!)
 "$bin/collision" --config "$cfg/collision_talos.json" "${rt_coll[@]}" >"$run_dir/collision.log" 2>&1 & pids+=($!)
 "$bin/robot_state" --config "$cfg/robot_state_talos.json" "${rt_rs[@]}" >"$run_dir/robot_state.log" 2>&1 & rs_pid=$!; pids+=($rs_pid)
-(
-  i=0
-  while :; do
-    if [ $((i % 2)) -eq 0 ]; then t=0.40,-0.25,0.90; else t=0.30,-0.35,0.95; fi
-    "$bin/hqp-target" --task right_hand --position $t --wait-matched 1 --timeout 10 >>"$run_dir/hqp-target.log" 2>&1
-    sleep 2; i=$((i + 1))
-  done
-) & pids+=($!)
+# One writer for the whole run, as a robot's target source would be: a new hqp-target per target
+# made every process of the graph discover (and then lose) a participant every 2 s, work done in
+# their threads at the graph's priorities, which is not what this benchmark measures.
+"$bin/hqp-target" --task right_hand --position 0.40,-0.25,0.90 --alternate-position 0.30,-0.35,0.95 --every 2 \
+  >"$run_dir/hqp-target.log" 2>&1 & pids+=($!)
 
 # What the kernel says of each process's policy (an --rt refusal shows here too).
 ( sleep 3
@@ -114,10 +115,10 @@ trap cleanup EXIT
     set -- $e
     echo "bench_loop: $1 scheduling: $(chrt -p "$2" 2>&1 | sed 's/.*: //' | paste -sd' ')" >&2
   done ) &
-"$bin/hqp-loop-bench" --duration "$duration" --rate 1000 "${rt_bench[@]}" | tee "$run_dir/bench.txt"
+"$bin/hqp-loop-bench" --duration "$duration" --rate 1000 "${rt_bench[@]}" "${machine_probe[@]}" | tee "$run_dir/bench.txt"
 rc=${PIPESTATUS[0]}
 echo "bench_loop: load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
-kill "${pids[3]}" 2>/dev/null    # the target loop
+kill "${pids[3]}" 2>/dev/null    # the target writer
 for p in "$rs_pid" "${pids[0]}" "${pids[1]}"; do kill -TERM "$p" 2>/dev/null; done
 for p in "$rs_pid" "${pids[0]}" "${pids[1]}"; do
   for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done

@@ -9,18 +9,33 @@
 //                       distance computation + block transport (parallel to the solver in latest mode);
 //   missed cycles:      states never answered by a command, state periods > 1.5 nominal periods,
 //                       and state sequence gaps seen here; the misses grouped into events (runs
-//                       less than 10 periods apart: one stall each, miss_events.hpp).
+//                       less than 10 periods apart: one stall each, miss_events.hpp);
+//   machine stalls:     with --probe-priority, one timer-probe thread per CPU (timer_probe.hpp)
+//                       at a SCHED_FIFO priority above the whole graph runs during the window,
+//                       woken every --probe-period-us P (default T); an event during which a
+//                       probe woke more than P / 4 late is counted as the machine's (the thread
+//                       above everything was not run). A stall of 1.25 P or more covers one of
+//                       its deadlines by P / 4 at least, so it is always seen; a shorter one
+//                       (a cycle can be missed from a delay of T / 2 on) when it covers one.
+//                       Each wake-up costs the graph a little: measured at 1 kHz, P = T left
+//                       the figures as without a probe, P = T / 2 raised the end-to-end median
+//                       by 15 %, P = T / 4 doubled the collision block's median.
 // Same host only (one system clock). Usage: hqp-loop-bench --help.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <thread>
+#include <limits>
+#include <memory>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "hqp_cli/quantile.hpp"
 #include "miss_events.hpp"
+#include "timer_probe.hpp"
 #include "node_command_line.hpp"
 #include "hqp_dds/endpoints.hpp"
 #include "hqp_dds/log.hpp"
@@ -35,10 +50,17 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 const char* kUsage =
-    "usage: hqp-loop-bench [DDS options] [--duration S] [--rate HZ] [--wait S] [--rt-priority N] [--mlockall]\n"
-    "  --duration S  measurement window (default 60)\n"
-    "  --rate HZ     nominal state rate, for the missed-period count (default 1000)\n"
-    "  --wait S      how long to wait for the graph's first command (default 20)\n"
+    "usage: hqp-loop-bench [DDS options] [--duration S] [--rate HZ] [--wait S] [--probe-priority N]\n"
+    "                      [--probe-period-us P] [--rt-priority N] [--mlockall]\n"
+    "  --duration S          measurement window (default 60)\n"
+    "  --rate HZ             nominal state rate, for the missed-period count (default 1000)\n"
+    "  --wait S              how long to wait for the graph's first command (default 20)\n"
+    "  --probe-priority N    during the window, one timer-probe thread per CPU at SCHED_FIFO N (give\n"
+    "                        it a priority above every process of the graph), woken every P us; a\n"
+    "                        missed-cycle event during which a probe woke more than P/4 late is the\n"
+    "                        machine's (default 0: no probe)\n"
+    "  --probe-period-us P   the probe's period (default: the nominal period); every stall of\n"
+    "                        1.25 P or more is seen, shorter ones when they cover a deadline\n"
     "Prints latency figures of the running graph (see the header of hqp_loop_bench.cpp).\n"
     "Exit 0, 1 if no command arrived, 2 on bad arguments.\n\n";
 
@@ -108,19 +130,113 @@ void row(const char* name, const Stats& s) {
   std::printf("  %-34s %9.1f %9.1f %9.1f %9zu\n", name, s.median * 1e6, s.p99 * 1e6, s.max * 1e6, s.n);
 }
 
+std::string cpuList(unsigned mask) {
+  std::string s;
+  for (int c = 0; c < 32; ++c)
+    if (mask & (1u << c)) s += (s.empty() ? "" : ",") + std::to_string(c);
+  return s;
+}
+
+/// The probe threads of --probe-priority, one per CPU this process may run on, from start() to
+/// stop(). Their stalls are on the system clock, as the graph's stamps.
+class MachineProbe {
+ public:
+  // Woken every period_s: a stall of the machine of 1.25 period_s or more covers one of its
+  // deadlines by period_s / 4 at least, the lateness that counts as a stall.
+  MachineProbe(int priority, double period_s, double duration_s) : priority_(priority), period_(period_s) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0)
+      for (int c = 0; c < CPU_SETSIZE && c < 32; ++c)
+        if (CPU_ISSET(c, &set)) cpus_.push_back(c);
+    records_.resize(cpus_.size());
+    refused_.resize(cpus_.size());
+    // Every wake-up's lateness is kept; preallocated up to 1e7 (80 MB; 42 min at 4 kHz), beyond
+    // that the record grows as it goes.
+    reserve_ = std::lround(std::min((duration_s + 5.0) / period_, 1e7));
+  }
+  void start() {
+    for (size_t i = 0; i < cpus_.size(); ++i)
+      threads_.emplace_back([this, i] {
+        refused_[i] = pinAndPrioritise(cpus_[i], priority_);
+        records_[i] = probeLoop(period_, std::numeric_limits<long>::max(), 0.25 * period_, cpus_[i], &stop_, reserve_);
+      });
+  }
+  void stop() {
+    stop_ = true;
+    for (std::thread& t : threads_) t.join();
+    threads_.clear();
+  }
+  std::vector<Stall> stalls() const {
+    std::vector<Stall> all;
+    for (const ProbeRecord& r : records_) all.insert(all.end(), r.stalls.begin(), r.stalls.end());
+    return all;
+  }
+  // One line: where the probes ran, their lateness, what was refused.
+  void printSummary(size_t stall_count, double longest) const {
+    unsigned mask = 0;
+    std::vector<double> late;
+    for (size_t i = 0; i < cpus_.size(); ++i) {
+      mask |= 1u << cpus_[i];
+      late.insert(late.end(), records_[i].lateness.begin(), records_[i].lateness.end());
+    }
+    std::sort(late.begin(), late.end());
+    std::printf("  machine probe (SCHED_FIFO %d, a thread on each of CPUs %s woken every %.0f us, %zu wake-ups): lateness "
+                "median %.1f us, p99 %.1f us, max %.1f us; %zu stall(s) (woken > %.0f us late), longest %.2f ms\n",
+                priority_, cpuList(mask).c_str(), period_ * 1e6, late.size(), cli::quantileSorted(late, 0.5) * 1e6,
+                cli::quantileSorted(late, 0.99) * 1e6, late.empty() ? NAN : late.back() * 1e6, stall_count,
+                0.25 * period_ * 1e6, longest * 1e3);
+    for (size_t i = 0; i < cpus_.size(); ++i)
+      if (!refused_[i].empty())
+        std::printf("  machine probe, CPU %d: NOT set as asked (%s): its stalls do not stand for the machine's\n",
+                    cpus_[i], refused_[i].c_str());
+  }
+
+ private:
+  int priority_;
+  double period_;
+  long reserve_ = 0;
+  std::vector<int> cpus_;
+  std::vector<ProbeRecord> records_;
+  std::vector<std::string> refused_;
+  std::vector<std::thread> threads_;
+  std::atomic<bool> stop_{false};
+};
+
 /// One line for the events, then the largest ones (kListedMissEvents), in time order: a period in
-/// their times points at its cause (a timer of the machine, of a process, of the scenario).
-void printMissEvents(const std::vector<MissEvent>& events, double T) {
+/// their times points at its cause (a timer of the machine, of a process, of the scenario). With
+/// the machine probe's stalls (relative times, as the events'), each event says whether the
+/// machine stalled meanwhile, and the misses outside such events are counted.
+void printMissEvents(const std::vector<MissEvent>& events, double T, const std::vector<Stall>* stalls) {
   if (events.empty()) return;
-  size_t with_late = 0;
-  for (const MissEvent& e : events) with_late += e.longest_period > 0;
+  size_t with_late = 0, machine_events = 0, machine_misses = 0, misses = 0;
+  const double margin = 0.5 * kMissEventGap * T;
+  for (const MissEvent& e : events) {
+    with_late += e.longest_period > 0;
+    misses += e.misses;
+    if (stalls && stallsNear(e, *stalls, margin).stalls > 0) {
+      ++machine_events;
+      machine_misses += e.misses;
+    }
+  }
   std::printf("  missed cycles in %zu event(s) (misses < %.0f periods apart); %zu with a late state period: "
               "robot_state, the graph's highest priority, was late itself\n",
               events.size(), kMissEventGap, with_late);
+  if (stalls)
+    std::printf("  %zu of the %zu event(s) (%zu of %zu misses) during a stall of the machine probe (a thread above "
+                "the whole graph not run: the machine's); missed cycles outside them: %zu\n",
+                machine_events, events.size(), machine_misses, misses, misses - machine_misses);
   for (const MissEvent& e : largestEvents(events, kListedMissEvents)) {
     std::printf("    at %7.3f s: %zu miss(es) over %.1f ms", e.start, e.misses, (e.end - e.start) * 1e3);
     if (e.longest_period > 0)
       std::printf(", state period up to %.2f ms (%.1f T)", e.longest_period * 1e3, e.longest_period / T);
+    if (stalls) {
+      const StallMatch m = stallsNear(e, *stalls, margin);
+      if (m.stalls > 0)
+        std::printf("; machine probe stalled %.2f ms (CPU %s)", m.longest * 1e3, cpuList(m.cpu_mask).c_str());
+      else
+        std::printf("; machine probe on time");
+    }
     std::printf("\n");
   }
 }
@@ -131,16 +247,20 @@ int run(int argc, char** argv) {
   log::set_program("hqp-loop-bench");
   install_shutdown_handlers();
   dds::DdsOptions opts;
-  double duration_s = 60, rate = 1000, wait_s = 20;
+  double duration_s = 60, rate = 1000, wait_s = 20, probe_priority = 0, probe_period_us = 0;
   dds::RealtimeOptions realtime;
   const int rc = parse_node_command_line("hqp-loop-bench", argc, argv, kUsage, opts, realtime, [&](CliArgs& args) {
     duration_s = args.number("--duration", 60);
     rate = args.number("--rate", 1000);
     wait_s = args.number("--wait", 20);
+    probe_priority = args.number("--probe-priority", 0);
+    probe_period_us = args.number("--probe-period-us", 1e6 / rate);
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
     hqp::cli::require_in("--duration", duration_s, hqp::cli::above(0, 1e9), "s");
     hqp::cli::require_in("--rate", rate, hqp::cli::above(0, 1e6), "Hz");
     hqp::cli::require_in("--wait", wait_s, hqp::cli::within(0, 1e9), "s");
+    hqp::cli::require_whole("--probe-priority", probe_priority, 0, 99);  // 0: no probe
+    hqp::cli::require_in("--probe-period-us", probe_period_us, hqp::cli::within(50, 1e6), "us");
   });
   if (rc >= 0) return rc;
   try {
@@ -185,6 +305,11 @@ int run(int argc, char** argv) {
       return 1;
     }
     std::fprintf(stderr, "hqp-loop-bench: measuring for %.0f s\n", duration_s);
+    std::unique_ptr<MachineProbe> probe;
+    if (probe_priority > 0) {
+      probe = std::make_unique<MachineProbe>(static_cast<int>(probe_priority), probe_period_us * 1e-6, duration_s);
+      probe->start();
+    }
     states.start();
     commands.start();
     diags.start();
@@ -194,6 +319,7 @@ int run(int argc, char** argv) {
     const auto C = commands.stop();
     const auto D = diags.stop();
     const auto B = blocks.stop();
+    if (probe) probe->stop();
 
     std::unordered_map<std::uint64_t, const Rec*> state_of, diag_of;
     for (const Rec& r : S) state_of[r.seq] = &r;
@@ -259,7 +385,20 @@ int run(int argc, char** argv) {
                 S.size(), C.size(), holds, unanswered, late, gaps);
     std::printf("  target p99 < 1000 us: %s; missed cycles (unanswered + late): %zu\n",
                 se2e.p99 < 1e-3 ? "met" : "NOT met", unanswered + late);
-    printMissEvents(groupMisses(misses, kMissEventGap * T), T);
+    std::vector<Stall> stalls;
+    if (probe) {
+      stalls = probe->stalls();
+      double longest = 0;
+      for (Stall& s : stalls) {
+        longest = std::max(longest, s.end - s.begin);
+        if (!S.empty()) {  // onto the events' clock
+          s.begin -= S.front().stamp;
+          s.end -= S.front().stamp;
+        }
+      }
+      probe->printSummary(stalls.size(), longest);
+    }
+    printMissEvents(groupMisses(misses, kMissEventGap * T), T, probe ? &stalls : nullptr);
     return 0;
   } catch (const std::exception& e) {
     log::error(e.what());

@@ -1,6 +1,10 @@
 // hqp-target: publishes one TaskTarget (latched QoS: a solver that starts later still gets it)
 // from the command line, then keeps the writer alive (a latched sample lives with its writer)
 // until SIGINT/SIGTERM or --duration, or exits once --wait-matched readers acknowledged it.
+// With --alternate-position and --every, the same writer switches the position target between
+// two points (a reach scenario, launch_scripts/bench_loop.sh): one participant for the whole run,
+// where a new hqp-target per target would make every process of the graph discover a new
+// participant each time.
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -28,7 +32,9 @@ const char* kUsage =
     "  --frame F           frame the target is expressed in (default: world)\n"
     "  --wait-matched N    exit 0 once N readers matched and acknowledged the sample\n"
     "  --timeout S         for --wait-matched (default 10; exit 1 when it expires)\n"
-    "  --duration S        otherwise, keep the writer S seconds (default: until SIGINT/SIGTERM)\n\n";
+    "  --duration S        otherwise, keep the writer S seconds (default: until SIGINT/SIGTERM)\n"
+    "  --alternate-position X,Y,Z  with --every: switch the position between --position and this\n"
+    "  --every S           the switching period (with --alternate-position; not with --wait-matched)\n\n";
 
 std::vector<double> numbers(const std::string& list, const std::string& flag) {
   std::vector<double> out;
@@ -100,14 +106,27 @@ int run(int argc, char** argv) {
   dds::DdsOptions opts;
   msg::TaskTarget target;
   size_t wait_matched = 0;
-  double timeout_s = 10, duration_s = 0;
+  double timeout_s = 10, duration_s = 0, every_s = 0;
+  std::vector<double> alternate;  // the second position, with --every
   try {
     CliArgs args(dds::parse_dds_flags(argc, argv, opts));
     if (args.flag("--help", "-h")) {
       std::cout << kUsage << dds::dds_flags_help();
       return 0;
     }
+    const auto alternate_text = args.value("--alternate-position");
+    const auto every_text = args.value("--every");
     target = make_target(args);
+    if (alternate_text || every_text) {
+      if (!alternate_text) throw std::invalid_argument("--every needs --alternate-position");
+      if (!every_text) throw std::invalid_argument("--alternate-position needs --every");
+      every_s = hqp::cli::number_arg("--every", *every_text);
+      if (target.kind() != msg::kPosition && target.kind() != msg::kPose)
+        throw std::invalid_argument("--alternate-position needs a position target (--position)");
+      alternate = numbers(*alternate_text, "--alternate-position");
+      if (alternate.size() != 3) throw std::invalid_argument("--alternate-position needs 3 values");
+      hqp::cli::require_in("--every", every_s, hqp::cli::above(0, 1e6), "s");
+    }
     const double wait_matched_value = args.number("--wait-matched", 0);
     timeout_s = args.number("--timeout", 10);
     duration_s = args.number("--duration", 0);
@@ -116,6 +135,7 @@ int run(int argc, char** argv) {
     hqp::cli::require_in("--timeout", timeout_s, hqp::cli::above(0, 1e9), "s");
     hqp::cli::require_in("--duration", duration_s, hqp::cli::within(0, 1e9), "s");
     wait_matched = static_cast<size_t>(wait_matched_value);
+    if (wait_matched > 0 && every_s > 0) throw std::invalid_argument("--every does not go with --wait-matched");
     if (!args.positionals().empty()) throw std::invalid_argument("unexpected argument " + args.positionals()[0]);
   } catch (const std::invalid_argument& e) {
     std::cerr << "hqp-target: " << e.what() << " (see --help)\n";
@@ -139,7 +159,31 @@ int run(int argc, char** argv) {
       log::info("acknowledged by ", wait_matched, " reader(s)");
       return 0;
     }
-    if (duration_s > 0) {
+    if (every_s > 0) {
+      // Switch every every_s until a signal or --duration; one log line at the end.
+      using clock = std::chrono::steady_clock;
+      const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(every_s));
+      const auto end = duration_s > 0
+                           ? clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(duration_s))
+                           : clock::time_point::max();
+      std::vector<double> other = alternate;
+      size_t published = 1;
+      for (auto next = clock::now() + period; next < end; next += period) {
+        if (wait_for_shutdown(std::chrono::duration_cast<std::chrono::milliseconds>(next - clock::now()))) break;
+        auto& p = target.pose().position();
+        const std::vector<double> current = {p.x(), p.y(), p.z()};
+        p.x(other[0]);
+        p.y(other[1]);
+        p.z(other[2]);
+        other = current;
+        target.header().stamp(dds::now_stamp());
+        writer.write(target);
+        ++published;
+      }
+      if (duration_s > 0 && !shutdown_requested())  // the rest of --duration after the last switch
+        wait_for_shutdown(std::chrono::duration_cast<std::chrono::milliseconds>(end - clock::now()));
+      log::info("published ", published, " targets, switching every ", every_s, " s");
+    } else if (duration_s > 0) {
       wait_for_shutdown(std::chrono::milliseconds(static_cast<long long>(duration_s * 1000)));
     } else {
       while (!wait_for_shutdown(std::chrono::hours(1))) {

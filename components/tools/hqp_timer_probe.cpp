@@ -4,8 +4,6 @@
 // wakes. On a virtual machine whose vCPUs are descheduled by the host, even this empty loop
 // misses periods: those misses are the floor under any "no missed cycle" figure of the graph
 // (launch_scripts/bench_loop.sh runs this first). No DDS participant is created.
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +16,7 @@
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/realtime.hpp"
 #include "miss_events.hpp"
+#include "timer_probe.hpp"
 
 namespace hqp::tools {
 namespace {
@@ -32,11 +31,6 @@ const char* kUsage =
     "Run it pinned (taskset -c N) and with the priority of the loop it stands for.\n"
     "Exit 0, 2 on bad arguments.\n\n";
 
-double monotonicNow() {
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 }  // namespace
 
@@ -70,26 +64,11 @@ int run(int argc, char** argv) {
   dds::apply_realtime(realtime);  // logs whether it was set
   const double T = period_us * 1e-6;
   const long periods = std::max(1L, std::lround(duration_s / T));
-  std::vector<double> lateness;
-  lateness.reserve(static_cast<size_t>(periods));
+  const double start = systemNow();
+  ProbeRecord rec = probeLoop(T, periods, 0.5 * T);
+  std::vector<double>& lateness = rec.lateness;
   std::vector<Miss> misses;
-  const long step_ns = std::lround(period_us * 1e3);
-  timespec next;
-  clock_gettime(CLOCK_MONOTONIC, &next);
-  const double start = monotonicNow();
-  for (long i = 0; i < periods; ++i) {
-    next.tv_nsec += step_ns;
-    while (next.tv_nsec >= 1000000000L) {
-      next.tv_nsec -= 1000000000L;
-      ++next.tv_sec;
-    }
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-    const double deadline = static_cast<double>(next.tv_sec) + 1e-9 * static_cast<double>(next.tv_nsec);
-    const double now = monotonicNow();
-    const double late = std::max(0.0, now - deadline);
-    lateness.push_back(late);
-    if (late > 0.5 * T) misses.push_back({now - start, T + late});
-  }
+  for (const Stall& s : rec.stalls) misses.push_back({s.end - start, T + (s.end - s.begin)});
   std::sort(lateness.begin(), lateness.end());
   const std::vector<MissEvent> events = groupMisses(misses, kMissEventGap * T);
   std::printf("hqp-timer-probe: %ld periods of %.0f us: wake-up lateness median %.1f us, p99 %.1f us, max %.1f us; "

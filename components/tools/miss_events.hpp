@@ -40,6 +40,35 @@ inline std::vector<MissEvent> groupMisses(std::vector<Miss> misses, double gap) 
   return events;
 }
 
+/// A stall of the machine seen by a timer probe (timer_probe.hpp): a SCHED_FIFO thread above the
+/// whole graph that should have woken at `begin` woke at `end` (more than half a period late).
+struct Stall {
+  double begin = 0, end = 0;  // [s], on the events' clock
+  int cpu = -1;               // the probe thread's CPU
+};
+
+/// The probe's stalls that overlap a missed-cycle event: what the machine did meanwhile.
+struct StallMatch {
+  std::size_t stalls = 0;
+  double longest = 0;      // the longest of them [s]
+  unsigned cpu_mask = 0;   // bit c: CPU c's probe stalled (CPUs 0-31)
+};
+
+// The stalls overlapping [e.start - e.longest_period - margin, e.end + margin]. A late state period
+// ends at the miss's time, so the window reaches back over it; the margin covers the periods a
+// stall delays after it has ended (a state stamped just before the stall and answered after it).
+inline StallMatch stallsNear(const MissEvent& e, const std::vector<Stall>& stalls, double margin) {
+  StallMatch m;
+  const double from = e.start - e.longest_period - margin, to = e.end + margin;
+  for (const Stall& s : stalls) {
+    if (s.end < from || s.begin > to) continue;
+    ++m.stalls;
+    m.longest = std::max(m.longest, s.end - s.begin);
+    if (s.cpu >= 0 && s.cpu < 32) m.cpu_mask |= 1u << s.cpu;
+  }
+  return m;
+}
+
 // The `count` events with the most misses (the earlier one first among equals), in time order:
 // what a report lists when there are too many to print them all.
 inline std::vector<MissEvent> largestEvents(std::vector<MissEvent> events, std::size_t count) {

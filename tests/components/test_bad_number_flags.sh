@@ -51,6 +51,10 @@ check 2 --rate "must be in (0, 1e6] Hz, got 1e308" "$BIN/hqp-test-pub" --rate 1e
 check 2 --lease-ms "must be in (0, 1e9] ms, got -1" "$BIN/hqp-test-pub" --lease-ms -1
 check 2 --wait "must be in [0, 1e9] s, got -2" "$BIN/hqp-loop-bench" --wait -2
 check 2 --rate "must be in (0, 1e6] Hz, got 0" "$BIN/hqp-loop-bench" --rate 0
+check 2 --probe-priority "must be a whole number in [0, 99], got 100" "$BIN/hqp-loop-bench" --probe-priority 100
+check 2 --probe-period-us "must be in [50, 1e6] us, got 10" "$BIN/hqp-loop-bench" --probe-period-us 10
+check 2 --every "must be in (0, 1e6] s, got -1" "$BIN/hqp-target" --task hand --position 1,2,3 --alternate-position 1,2,4 --every -1
+check 2 --alternate-position "--alternate-position needs 3 values" "$BIN/hqp-target" --task hand --position 1,2,3 --alternate-position 1,2 --every 1
 # hqp-topic clamped these without a word (--window 1 meant 2, -n -3 and --samples -3 never stopped).
 check 2 --count "must be a whole number in [0, 1e15], got -3" "$BIN/hqp-topic" echo x -n -3
 check 2 --timeout "must be in [0, 1e9] s, got -1" "$BIN/hqp-topic" echo x --timeout -1

@@ -44,5 +44,31 @@ TEST(MissEvents, MissesExactlyTheGapApartAreSeparateEvents) {
   EXPECT_TRUE(groupMisses({}, 0.01).empty());
 }
 
+TEST(MissEvents, AnEventIsTheMachinesWhenAProbeStallOverlapsItsWindow) {
+  // An event of two misses at 10.000-10.004 s whose longest late state period was 3 ms: its
+  // window is [10.000 - 0.003 - margin, 10.004 + margin], margin 5 ms.
+  const MissEvent e{10.000, 10.004, 2, 0.003};
+  const double margin = 0.005;
+  const std::vector<Stall> stalls = {
+      {9.990, 9.991, 1},    // ended before the window (9.992): not this event's
+      {9.9915, 9.993, 0},   // overlaps the window's start
+      {10.001, 10.0035, 1}, // inside: the longest, 2.5 ms
+      {10.0085, 10.010, 0}, // starts just inside its end (10.009)
+      {10.0095, 10.011, 1}, // starts after it: not this event's
+  };
+  const StallMatch m = stallsNear(e, stalls, margin);
+  EXPECT_EQ(m.stalls, 3u);
+  EXPECT_NEAR(m.longest, 0.0025, 1e-12);
+  EXPECT_EQ(m.cpu_mask, 0b11u);
+  // The same event with no late period (unanswered states only) does not reach back 3 ms.
+  const MissEvent unanswered{10.000, 10.004, 2, 0.0};
+  EXPECT_EQ(stallsNear(unanswered, stalls, margin).stalls, 2u);
+  // No stall near: the graph's own miss.
+  const StallMatch none = stallsNear(e, {{20.0, 20.002, 0}}, margin);
+  EXPECT_EQ(none.stalls, 0u);
+  EXPECT_EQ(none.cpu_mask, 0u);
+  EXPECT_DOUBLE_EQ(none.longest, 0.0);
+}
+
 }  // namespace
 }  // namespace hqp::tools

@@ -65,6 +65,26 @@ assert abs(t["pose"]["position"]["x"] - 0.4) < 1e-12 and t["pose"]["orientation"
 print("task_targets:", json.dumps(t))
 PY
 
+# --alternate-position with --every: one writer switches the position between the two points
+# (bench_loop.sh's reach scenario); the recorder sees them in turn, and hqp-target stops itself
+# after --duration, counting what it published.
+"$RECORD" "${DDS[@]}" --topics task_targets --output "$WORK/alternate.jsonl" --max-samples 3 --duration 20 \
+  2> "$WORK/record_alternate.log" &
+REC_PID=$!
+"$TARGET" "${DDS[@]}" --task right_hand --position 0.4,-0.25,0.9 --alternate-position 0.3,-0.35,0.95 --every 0.3 \
+  --duration 1.65 2> "$WORK/target_alternate.log" || fail "hqp-target --every"
+grep -qF "published 6 targets, switching every 0.3 s" "$WORK/target_alternate.log" ||
+  fail "hqp-target --every: $(grep -F published "$WORK/target_alternate.log")"
+wait "$REC_PID" || fail "recorder of the alternating targets"
+python3 - "$WORK/alternate.jsonl" <<'PY' || fail "alternating task_targets JSONL"
+import json, sys
+xs = [json.loads(l)["data"]["pose"]["position"]["x"] for l in open(sys.argv[1])]
+assert len(xs) == 3, xs
+assert all(x in (0.4, 0.3) for x in xs), xs
+assert all(a != b for a, b in zip(xs, xs[1:])), "not alternating: %s" % xs
+print("alternating targets:", xs)
+PY
+
 # A late recorder still gets the target of a writer that stays alive (transient local).
 "$TARGET" "${DDS[@]}" --task posture --values 0.1,0.2,0.3 2> "$WORK/target2.log" &
 TGT_PID=$!
