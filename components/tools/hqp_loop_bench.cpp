@@ -289,7 +289,13 @@ int run(int argc, char** argv) {
       r.a = m.rows();
       return true;
     });
-    const auto untimed = dds::stream_reader_qos(dds::kUntimed);
+    // Deeper than the graph's keep-last 1: the stream writers are best effort, keep-last 1, and a
+    // listener of this process that runs late (e.g. behind the machine probe's threads) would
+    // otherwise have a command overwritten by the next one before taking it, and count its state
+    // as unanswered: a miss of the bench, not of the graph. The depth is the reader's alone (no
+    // QoS match changes).
+    auto untimed = dds::stream_reader_qos(dds::kUntimed);
+    untimed.history().depth = 64;
     dds::Reader<msg::RobotState> rs(p, p.topic_name(dds::topics::robot_state), untimed, &states);
     dds::Reader<msg::JointVelocityCommand> rc(p, p.topic_name(dds::topics::joint_velocity_command), untimed, &commands);
     dds::Reader<msg::SolverDiagnostics> rd(p, p.topic_name(dds::topics::solver_diagnostics), untimed, &diags);
