@@ -54,7 +54,8 @@ const char* kUsage =
     "                      [--probe-period-us P] [--rt-priority N] [--mlockall]\n"
     "  --duration S          measurement window (default 60)\n"
     "  --rate HZ             nominal state rate, for the missed-period count (default 1000)\n"
-    "  --wait S              how long to wait for the graph's first command (default 20)\n"
+    "  --wait S              how long to wait for the graph's first 100 tracking commands, after\n"
+    "                        which the window opens (default 20)\n"
     "  --probe-priority N    during the window, one timer-probe thread per CPU at SCHED_FIFO N (give\n"
     "                        it a priority above every process of the graph), woken every P us; a\n"
     "                        missed-cycle event during which a probe woke more than P/4 late is the\n"
@@ -62,7 +63,7 @@ const char* kUsage =
     "  --probe-period-us P   the probe's period (default: the nominal period); every stall of\n"
     "                        1.25 P or more is seen, shorter ones when they cover a deadline\n"
     "Prints latency figures of the running graph (see the header of hqp_loop_bench.cpp).\n"
-    "Exit 0, 1 if no command arrived, 2 on bad arguments.\n\n";
+    "Exit 0, 1 if 100 tracking commands did not arrive within --wait, 2 on bad arguments.\n\n";
 
 double sysNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -77,7 +78,11 @@ struct Rec {
 template <class Msg>
 class Recorder : public fdds::DataReaderListener {
  public:
-  explicit Recorder(bool (*fill)(const Msg&, Rec&)) : fill_(fill) { recs_.reserve(200000); }
+  // count() counts the samples for which `counts` holds (all of them without it).
+  explicit Recorder(bool (*fill)(const Msg&, Rec&), bool (*counts)(const Rec&) = nullptr)
+      : fill_(fill), counts_(counts) {
+    recs_.reserve(200000);
+  }
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&msg_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
@@ -86,7 +91,7 @@ class Recorder : public fdds::DataReaderListener {
       if (!fill_(msg_, r)) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       if (on_) recs_.push_back(r);
-      ++count_;
+      if (!counts_ || counts_(r)) ++count_;
     }
   }
   void start() {
@@ -105,6 +110,7 @@ class Recorder : public fdds::DataReaderListener {
 
  private:
   bool (*fill_)(const Msg&, Rec&);
+  bool (*counts_)(const Rec&);
   Msg msg_;
   std::mutex mutex_;
   bool on_ = false;
@@ -271,12 +277,18 @@ int run(int argc, char** argv) {
       r.stamp = stampOf(m.header());
       return true;
     });
-    Recorder<msg::JointVelocityCommand> commands(+[](const msg::JointVelocityCommand& m, Rec& r) {
-      r.seq = m.state_seq();
-      r.stamp = stampOf(m.header());
-      r.a = m.mode();
-      return true;
-    });
+    // The window opens after 100 tracking commands (mode 0): the solver holds at start-up until
+    // every required block has arrived (collision's first one ~0.4 s after the first command
+    // here), and that start-up, with its first solve of the collision rows, is not the loop's
+    // steady state (it was counted in the window before: ~350 holds and one unanswered state).
+    Recorder<msg::JointVelocityCommand> commands(
+        +[](const msg::JointVelocityCommand& m, Rec& r) {
+          r.seq = m.state_seq();
+          r.stamp = stampOf(m.header());
+          r.a = m.mode();
+          return true;
+        },
+        +[](const Rec& r) { return r.a == 0; });
     Recorder<msg::SolverDiagnostics> diags(+[](const msg::SolverDiagnostics& m, Rec& r) {
       r.seq = m.state_seq();
       r.a = m.cycle_time();
@@ -306,7 +318,7 @@ int run(int argc, char** argv) {
     while (commands.count() < 100 && steady_clock::now() < give_up && !shutdown_requested())
       wait_for_shutdown(milliseconds(20));
     if (commands.count() < 100) {
-      log::error("no commands from the graph within ", wait_s, " s (domain ", opts.domain_id, ", topic ",
+      log::error("no 100 tracking commands (mode 0) from the graph within ", wait_s, " s (domain ", opts.domain_id, ", topic ",
                  p.topic_name(dds::topics::joint_velocity_command), ")");
       return 1;
     }
@@ -351,7 +363,7 @@ int run(int argc, char** argv) {
       solve.push_back(r.b);
     }
     for (const Rec& r : B) coll.push_back(r.rx - r.stamp);
-    size_t late = 0, gaps = 0, unanswered = 0;
+    size_t late = 0, gaps = 0, unanswered = 0, unanswered_with_diag = 0;
     const double T = 1.0 / rate;
     std::vector<Miss> misses;
     for (size_t i = 1; i < S.size(); ++i) {
@@ -368,6 +380,8 @@ int run(int argc, char** argv) {
       // The last states of the window may be answered after it closed.
       if (r.stamp < S.back().stamp - 0.05 && cmd_rx.find(r.seq) == cmd_rx.end()) {
         ++unanswered;
+        // The solver's diagnostics name the state: it was solved, its command did not arrive here.
+        unanswered_with_diag += diag_of.count(r.seq);
         misses.push_back({r.stamp - S.front().stamp, 0.0});
       }
     }
@@ -386,9 +400,9 @@ int run(int argc, char** argv) {
                 "runs beside it (its median is %.0f%% of the period)\n",
                 100 * scyc.median / se2e.median, 100 * ssol.median / se2e.median, 100 * str.median / se2e.median,
                 100 * stats(coll).median / T);
-    std::printf("  states %zu, commands %zu (hold %zu), unanswered states %zu, late periods (> 1.5 T) %zu, "
-                "state seq gaps here %zu\n",
-                S.size(), C.size(), holds, unanswered, late, gaps);
+    std::printf("  states %zu, commands %zu (hold %zu), unanswered states %zu (%zu of them solved: diagnostics, but "
+                "no command, arrived), late periods (> 1.5 T) %zu, state seq gaps here %zu\n",
+                S.size(), C.size(), holds, unanswered, unanswered_with_diag, late, gaps);
     std::printf("  target p99 < 1000 us: %s; missed cycles (unanswered + late): %zu\n",
                 se2e.p99 < 1e-3 ? "met" : "NOT met", unanswered + late);
     std::vector<Stall> stalls;
