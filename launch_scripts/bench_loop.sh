@@ -6,8 +6,9 @@
 # graph running, hqp-timer-probe on every CPU at once: the periods an empty 1 kHz loop misses on
 # this machine, the floor under the graph's missed cycles. With --rt, during the graph's run too:
 # hqp-loop-bench runs one probe thread per CPU at SCHED_FIFO 90, above every process of the graph
-# (HQP_PROBE_PRIORITY to change it, 0: none), and says of each missed-cycle event whether a probe
-# stalled meanwhile (the machine did not run a thread above the whole graph: the machine's miss).
+# (HQP_PROBE_PRIORITY to change it, 0: none; set, it also runs the probe without --rt), and says of
+# each missed-cycle event whether a probe stalled meanwhile (the machine did not run a thread above
+# the whole graph: the machine's miss).
 #
 # usage: launch_scripts/bench_loop.sh [--duration S] [--probe S] [--domain N] [--profile P]
 #                                     [--run-dir DIR] [--rt] [--mlockall]
@@ -39,7 +40,7 @@ while [ $# -gt 0 ]; do
     --run-dir) run_dir="$2"; shift 2 ;;
     --rt) rt=1; shift ;;
     --mlockall) mlock=1; shift ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "bench_loop: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -61,7 +62,6 @@ if [ "$rt" = 1 ]; then
   read -r -a rt_bench <<<"$(rt_flags "$p_bench")"
   read -r -a rt_solver <<<"$(rt_flags "$p_solver")"
   read -r -a rt_coll <<<"$(rt_flags "$p_coll")"
-  machine_probe=(--probe-priority "${HQP_PROBE_PRIORITY:-90}")
   if ! chrt -f 1 true 2>/dev/null; then
     echo "bench_loop: WARNING: --rt asked but SCHED_FIFO cannot be set here ($(id -un), needs root," \
          "CAP_SYS_NICE or RLIMIT_RTPRIO); the processes will log the refusal and run with the default scheduler" >&2
@@ -69,6 +69,12 @@ if [ "$rt" = 1 ]; then
   echo "bench_loop: --rt: SCHED_FIFO robot_state $p_rs, hqp-loop-bench $p_bench, hqp_solver $p_solver," \
        "collision $p_coll$([ "$mlock" = 1 ] && echo ", mlockall"); RT throttling" \
        "$(cat /proc/sys/kernel/sched_rt_runtime_us 2>/dev/null)/$(cat /proc/sys/kernel/sched_rt_period_us 2>/dev/null) us"
+fi
+
+if [ -n "${HQP_PROBE_PRIORITY:-}" ]; then
+  machine_probe=(--probe-priority "$HQP_PROBE_PRIORITY")
+elif [ "$rt" = 1 ]; then
+  machine_probe=(--probe-priority 90)
 fi
 
 # The machine alone: one probe per CPU, at robot_state's priority (the graph's highest).

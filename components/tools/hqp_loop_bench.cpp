@@ -213,14 +213,15 @@ class MachineProbe {
 /// their times points at its cause (a timer of the machine, of a process, of the scenario). With
 /// the machine probe's stalls (relative times, as the events'), each event says whether the
 /// machine stalled meanwhile, and the misses outside such events are counted.
-void printMissEvents(const std::vector<MissEvent>& events, double T, const std::vector<Stall>* stalls) {
+void printMissEvents(const std::vector<MissEvent>& events, double T, const std::vector<Stall>* stalls,
+                     double probe_period) {
   if (events.empty()) return;
   size_t with_late = 0, machine_events = 0, machine_misses = 0, misses = 0;
   const double margin = 0.5 * kMissEventGap * T;
   for (const MissEvent& e : events) {
     with_late += e.longest_period > 0;
     misses += e.misses;
-    if (stalls && stallsNear(e, *stalls, margin).stalls > 0) {
+    if (stalls && stallAccountsFor(e, stallsNear(e, *stalls, margin), T, probe_period)) {
       ++machine_events;
       machine_misses += e.misses;
     }
@@ -229,8 +230,9 @@ void printMissEvents(const std::vector<MissEvent>& events, double T, const std::
               "robot_state, the graph's highest priority, was late itself\n",
               events.size(), kMissEventGap, with_late);
   if (stalls)
-    std::printf("  %zu of the %zu event(s) (%zu of %zu misses) during a stall of the machine probe (a thread above "
-                "the whole graph not run: the machine's); missed cycles outside them: %zu\n",
+    std::printf("  %zu of the %zu event(s) (%zu of %zu misses) during a stall of the machine probe as long as "
+                "robot_state's lateness (a thread above the whole graph not run: the machine's); missed cycles "
+                "outside them: %zu\n",
                 machine_events, events.size(), machine_misses, misses, misses - machine_misses);
   for (const MissEvent& e : largestEvents(events, kListedMissEvents)) {
     std::printf("    at %7.3f s: %zu miss(es) over %.1f ms", e.start, e.misses, (e.end - e.start) * 1e3);
@@ -239,7 +241,8 @@ void printMissEvents(const std::vector<MissEvent>& events, double T, const std::
     if (stalls) {
       const StallMatch m = stallsNear(e, *stalls, margin);
       if (m.stalls > 0)
-        std::printf("; machine probe stalled %.2f ms (CPU %s)", m.longest * 1e3, cpuList(m.cpu_mask).c_str());
+        std::printf("; machine probe stalled %.2f ms (CPU %s)%s", m.longest * 1e3, cpuList(m.cpu_mask).c_str(),
+                    stallAccountsFor(e, m, T, probe_period) ? "" : ", too short for it");
       else
         std::printf("; machine probe on time");
     }
@@ -418,7 +421,7 @@ int run(int argc, char** argv) {
       }
       probe->printSummary(stalls.size(), longest);
     }
-    printMissEvents(groupMisses(misses, kMissEventGap * T), T, probe ? &stalls : nullptr);
+    printMissEvents(groupMisses(misses, kMissEventGap * T), T, probe ? &stalls : nullptr, probe_period_us * 1e-6);
     return 0;
   } catch (const std::exception& e) {
     log::error(e.what());

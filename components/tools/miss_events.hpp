@@ -69,6 +69,16 @@ inline StallMatch stallsNear(const MissEvent& e, const std::vector<Stall>& stall
   return m;
 }
 
+// Whether the probe's stalls account for the event: one overlaps it and, when robot_state was late
+// in it, the longest stall is as long as robot_state's lateness (its longest period - T) within
+// the probe's period (a probe wakes up to one period after a stall began, so it sees at least
+// the stall's length minus one period). An 85 ms run of misses with a 0.5 ms stall in it is not
+// the machine's.
+inline bool stallAccountsFor(const MissEvent& e, const StallMatch& m, double T, double probe_period) {
+  if (m.stalls == 0) return false;
+  return e.longest_period <= 0 || m.longest + probe_period >= e.longest_period - T;
+}
+
 // The `count` events with the most misses (the earlier one first among equals), in time order:
 // what a report lists when there are too many to print them all.
 inline std::vector<MissEvent> largestEvents(std::vector<MissEvent> events, std::size_t count) {

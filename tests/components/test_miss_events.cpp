@@ -70,5 +70,16 @@ TEST(MissEvents, AnEventIsTheMachinesWhenAProbeStallOverlapsItsWindow) {
   EXPECT_DOUBLE_EQ(none.longest, 0.0);
 }
 
+TEST(MissEvents, AStallAccountsForAnEventOnlyWhenAsLongAsRobotStatesLateness) {
+  const double T = 0.001, probe = 0.001;
+  const MissEvent late{5.0, 5.0, 1, 0.0042};  // robot_state 3.2 ms late
+  EXPECT_TRUE(stallAccountsFor(late, {1, 0.0025, 1}, T, probe));    // seen 2.5 ms: began up to 1 ms earlier
+  EXPECT_FALSE(stallAccountsFor(late, {1, 0.0021, 1}, T, probe));   // 2.1 + 1 < 3.2
+  EXPECT_FALSE(stallAccountsFor(late, {0, 0.0, 0}, T, probe));      // no stall near
+  const MissEvent unanswered{5.0, 5.0, 1, 0.0};                     // robot_state on time
+  EXPECT_TRUE(stallAccountsFor(unanswered, {1, 0.0003, 1}, T, probe));
+  EXPECT_FALSE(stallAccountsFor(unanswered, {0, 0.0, 0}, T, probe));
+}
+
 }  // namespace
 }  // namespace hqp::tools

@@ -46,6 +46,13 @@ set_tests_properties(integration.two_hosts_multicast integration.two_hosts_disco
   ENVIRONMENT "${HQP_IT_ENV}" LABELS "dds;integration" RUN_SERIAL TRUE TIMEOUT 180
   SKIP_RETURN_CODE 77)
 
+# launch_scripts/bench_loop.sh for 3 s (the report's figures and counts, the machine probe, the
+# processes stopped): the binaries of this build.
+add_test(NAME integration.bench_loop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_loop.sh 111 ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(integration.bench_loop PROPERTIES
+  ENVIRONMENT "${HQP_IT_ENV}" LABELS "dds;integration" RUN_SERIAL TRUE TIMEOUT 120)
+
 # Cyclone DDS reader of a Fast DDS topic: built only when Debian's cyclonedds-dev is installed.
 find_package(CycloneDDS QUIET CONFIG)
 find_program(HQP_IDLC idlc)
