@@ -16,6 +16,7 @@
 //     counted, the first ones printed with their seed, and the count asserted 0.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -204,6 +205,44 @@ TEST(HcodRandom, MediumProblemsMatchCascade) {
   EXPECT_GT(two_sided, 100);
   EXPECT_GE(max_levels, 6);
   EXPECT_GT(active_inequalities, 300);
+}
+
+TEST(HcodRandom, ScaledIdentityLastLevelMatchesCascade) {
+  // A last level c u = t over every variable (velocity minimisation when t = 0, a posture task
+  // otherwise), its rows in a shuffled order: its objective is strictly convex, so the solver
+  // skips the minimum-norm stage (ActiveSearch::min_norm_stage_). The optimum must still be the
+  // cascade's, u included, and certified.
+  FailureLog log("identity-last-vs-cascade");
+  HcodSolver hcod;
+  CascadeSolver cascade;
+  int active_inequalities = 0, nonzero_targets = 0;
+  for (int c = 0; c < 80; ++c) {
+    const std::uint32_t seed = 27000 + c;
+    std::mt19937 rng(seed);
+    Problem p = randomHlsp(mediumLayout(rng), rng);
+    const int n = p.n;
+    Level id;
+    id.name = "identity";
+    id.A = Eigen::MatrixXd::Zero(n, n);
+    std::vector<int> vars(n);
+    for (int j = 0; j < n; ++j) vars[j] = j;
+    std::shuffle(vars.begin(), vars.end(), rng);
+    const double coef = (uniformInt(rng, 0, 1) == 0 ? 1.0 : -1.0) * uniform(rng, 0.1, 2.0);
+    const bool zero_target = uniformInt(rng, 0, 1) == 0;
+    id.lb.resize(n);
+    for (int i = 0; i < n; ++i) {
+      id.A(i, vars[i]) = coef;
+      id.lb[i] = zero_target ? 0.0 : uniform(rng, -1.0, 1.0);
+    }
+    id.ub = id.lb;
+    nonzero_targets += !zero_target;
+    p.levels.push_back(id);
+    ++log.cases;
+    compareWithCascade(p, seed, hcod, cascade, log, active_inequalities);
+  }
+  log.expectNone();
+  EXPECT_GT(active_inequalities, 150);
+  EXPECT_GT(nonzero_targets, 20);
 }
 
 /// An equality level of `rows` rows: rank_free independent of the levels

@@ -15,6 +15,7 @@ ActiveSearch::ActiveSearch(Workspace& ws, const SolverOptions& options, bool use
   const int total = ws.level_offset[ws.levels];
   max_iterations_ = options.max_iterations > 0 ? options.max_iterations : 10 * (total + ws.n) + 100;
   for (const RowInfo& r : ws.rows) has_inequalities_ = has_inequalities_ || !r.equality;
+  min_norm_stage_ = has_inequalities_ && !(ws.levels > 0 && ws.identity_coef[ws.levels - 1] != 0.0);
 }
 
 double ActiveSearch::violation(int g, double au) const {
@@ -48,7 +49,7 @@ Status ActiveSearch::run() {
   ws_.iterations = 0;
   ws_.degenerate_steps = 0;
   std::fill(ws_.level_lambda_valid.begin(), ws_.level_lambda_valid.end(), 0);
-  const int stages = has_inequalities_ ? ws_.levels + 1 : ws_.levels;
+  const int stages = this->stages();
   // With the time warm start, the remembered active set is replayed first
   // (active_set_replay.cpp); the search solves the stages it could not certify.
   const int first = use_memory_ ? replayRemembered() : 0;
@@ -61,7 +62,7 @@ Status ActiveSearch::run() {
     const Status s = solveLevel(k, continue_replayed_ && k == first);
     if (s != Status::Optimal) return s;
   }
-  if (has_inequalities_) return solveLevel(ws_.levels, continue_replayed_ && first == ws_.levels);
+  if (min_norm_stage_) return solveLevel(ws_.levels, continue_replayed_ && first == ws_.levels);
   return Status::Optimal;
 }
 

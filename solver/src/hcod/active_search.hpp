@@ -158,6 +158,14 @@ class ActiveSearch {
   WarmStart warm_start_ = WarmStart::Cold;
   int current_level_ = 0;
   bool has_inequalities_ = false;
+  /// The minimum-norm stage runs after the last level (stage ws.levels) only with inequalities
+  /// (an equality stack's recursion is of minimum norm) and when the last level is not a scaled
+  /// identity c I u = t over every variable (Block::identity: velocity minimisation, posture).
+  /// Such a level's objective ||c u - t||^2 is strictly convex in u, so the lexicographic optimum
+  /// is one point and the minimum-norm stage has nothing left to choose: it could only release
+  /// hard rows that move nothing, at the cost of a back-substitution through every block.
+  bool min_norm_stage_ = false;
+  int stages() const { return min_norm_stage_ ? ws_.levels + 1 : ws_.levels; }
   /// ws.own_res holds the own block's residuals at ws.u (solveLevel, computeTarget).
   bool own_res_ready_ = false;
 };

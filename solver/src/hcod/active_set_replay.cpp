@@ -62,7 +62,7 @@ void ActiveSearch::clearBlocksFrom(int first) {
 int ActiveSearch::replayRemembered() {
   const auto t0 = Clock::now();
   const int p = ws_.levels;
-  const int stages = has_inequalities_ ? p + 1 : p;
+  const int stages = this->stages();
   // Own blocks: the level's equalities (always active) and its remembered
   // inequality rows; pre blocks: the remembered hard rows of higher levels.
   bool loaded = true;

@@ -375,7 +375,7 @@ bool ActiveSearch::certifyImplicit(int slots, int identity_block, int& release) 
     current_level_ = id_level;
     if (!backSubstituteAll(id_level, &lambda)) return false;
   }
-  if (has_inequalities_) {
+  if (min_norm_stage_) {
     z = -y;  // minimum-norm stage: objective 1/2 ||u||^2, the identity level's columns its own
     z.tail(n - slots).setZero();
     current_level_ = p;

@@ -190,7 +190,7 @@ bool ActiveSearch::certifyHierarchical(int identity_block, int& release) {
   const int piv = ws_.ib_pivots;
   release = -1;
   for (int k = 0; k < p; ++k) ws_.level_lambda[k].setZero();
-  const int stages = has_inequalities_ ? p + 1 : p;
+  const int stages = this->stages();
   for (int k = 0; k < stages; ++k) {
     current_level_ = k;
     Eigen::VectorXd* lambda = k < p ? &ws_.level_lambda[k] : nullptr;
