@@ -62,7 +62,8 @@ Status ActiveSearch::run() {
     const Status s = solveLevel(k, continue_replayed_ && k == first);
     if (s != Status::Optimal) return s;
   }
-  if (min_norm_stage_) return solveLevel(ws_.levels, continue_replayed_ && first == ws_.levels);
+  if (min_norm_stage_ && !(last_level_lambda_kept_ && minimumNormStageMovesNothing()))
+    return solveLevel(ws_.levels, continue_replayed_ && first == ws_.levels);
   return Status::Optimal;
 }
 
@@ -216,6 +217,7 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
     const int g = wrongSignMultiplier(own, last - (own >= 0 ? 1 : 0), flip);
     if (g < 0) {
       if (!final_stage) ws_.level_lambda_valid[k] = 0;  // computed when a lower level needs it
+      last_level_lambda_kept_ = k == ws_.levels - 1 && min_norm_stage_;
       return Status::Optimal;
     }
     if (flip) {
@@ -388,6 +390,11 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
     }
   };
   ws_.g.setZero();
+  // In the last level's stage these are that level's multipliers at this point (as
+  // levelMultipliers computes them): kept for minimumNormStageMovesNothing.
+  Eigen::VectorXd* kept =
+      own >= 0 && min_norm_stage_ && current_level_ == ws_.levels - 1 ? &ws_.level_lambda[current_level_] : nullptr;
+  if (kept) kept->setZero();
   if (own >= 0) {
     // Own rows: the multiplier is the slack itself (eq. 38), lambda = w.
     const Block& B = ws_.blocks[own];
@@ -402,6 +409,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
       const double w = au - r.target();
       w_rows[i] = w;
       ws_.own_res[i] = -w;
+      if (kept) (*kept)[g] = w;
       if (wrongSign(g, w)) {
         const bool beyond_other = r.side > 0 ? au < r.lb : au > r.ub;
         consider(g, std::abs(w) / std::max(r.norm, 1e-300), beyond_other);
@@ -414,6 +422,7 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
   ws_.scratch_rows.clear();
   ws_.scratch_values.clear();
   backSubstitute(last_hard_block, [&](int g, double lam) {
+    if (kept) (*kept)[g] = lam;
     if (!wrongSign(g, lam)) return;
     // Rows violated at their own level's optimum keep their frozen slack
     // (eq. 36). Tested after the sign: most rows have the right one, and this
@@ -441,6 +450,19 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
     if (!needed) consider(g, ws_.scratch_values[c], false);
   }
   return best;
+}
+
+bool ActiveSearch::minimumNormStageMovesNothing() const {
+  const int last = ws_.levels - 1, own = ownBlock(last);
+  if (blockEnd(ws_, own) != ws_.n) return false;  // free columns: the stage chooses among them
+  for (int b = 0; b <= own; ++b) {
+    for (int g : ws_.blocks[b].rows) {
+      const RowInfo& r = ws_.rows[g];
+      if (r.equality || !heldAtBound(g, ws_.rowDot(g, ws_.u))) continue;  // never released
+      if (r.level == last || !levelNeedsRow(last, g, 1.0)) return false;  // the stage could release it
+    }
+  }
+  return true;
 }
 
 bool ActiveSearch::levelNeedsRow(int lv, int g, double share) const {

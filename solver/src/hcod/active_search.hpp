@@ -166,6 +166,15 @@ class ActiveSearch {
   /// hard rows that move nothing, at the cost of a back-substitution through every block.
   bool min_norm_stage_ = false;
   int stages() const { return min_norm_stage_ ? ws_.levels + 1 : ws_.levels; }
+  /// The last level's stage was solved by this search: its final multiplier test left that
+  /// level's multipliers at the optimum in ws.level_lambda (wrongSignMultiplier).
+  bool last_level_lambda_kept_ = false;
+  /// After the last level's stage: whether the minimum-norm stage would return at once, leaving
+  /// u and the active set as they are. It does when the last level leaves no free column (its
+  /// target is u) and every active inequality row at its bound belongs to a higher level and is
+  /// needed by the last one (levelNeedsRow: the lexicographic rule then keeps it); it saves that
+  /// stage's back-substitution through every block (the scale cases' dense last level).
+  bool minimumNormStageMovesNothing() const;
   /// ws.own_res holds the own block's residuals at ws.u (solveLevel, computeTarget).
   bool own_res_ready_ = false;
 };
