@@ -30,20 +30,87 @@ bool addsRank(double rho, double row_norm, double threshold) {
 /// lower-triangular L by Givens rotations from the last column to the first;
 /// x ends at zero (an N row) and W's columns are rotated alike (A = W H), and
 /// so are the entries of t = W^T r when given.
+///
+/// Rotation p mixes L's row p with x. L is column-major, so its rows are strided
+/// and row by row the loop is scalar. Rows come in groups of a packet's width:
+/// the group's rotations are found one after the other on its own columns, then
+/// applied to the columns on its left a packet's width at a time, as a square
+/// block of L loaded by columns and transposed in registers into row segments
+/// (same arithmetic on each entry, in the same order).
 void foldDependentRow(Block& B, RowRef x, int wcol, int m, double* t = nullptr) {
-  for (int p = B.r - 1; p >= 0; --p) {
-    const double b = x[p];
-    if (b == 0.0) continue;
-    const double a = B.L(p, p);
-    const double rho = planeNorm(a, b);
-    const double c = a / rho, s = b / rho;
-    rotate(B.L.row(p).head(p + 1), x.head(p + 1), c, s);
+  namespace ei = Eigen::internal;
+  using Packet = ei::packet_traits<double>::type;
+  constexpr int N = ei::unpacket_traits<Packet>::size;
+  double* L = B.L.data();
+  const Eigen::Index ld = B.L.outerStride();
+  double* xd = x.data();
+  auto rotateW = [&](int p, double c, double s) {
     rotate(B.W.col(p).head(m), B.W.col(wcol).head(m), c, s);
     if (t) {
       const double tp = t[p], tw = t[wcol];
       t[p] = c * tp + s * tw;
       t[wcol] = -s * tp + c * tw;
     }
+  };
+  int p = B.r - 1;
+  if constexpr (N > 1) {
+    // A group needs at least a packet's width of columns on its left.
+    while (x.innerStride() == 1 && p + 1 >= 2 * N) {
+      const int lo = p - N + 1;
+      double cs[N], sn[N];
+      for (int q = p; q >= lo; --q) {
+        const double b = xd[q];
+        cs[q - lo] = 1.0;
+        sn[q - lo] = 0.0;
+        if (b == 0.0) continue;
+        const double a = L[q + q * ld];
+        const double rho = planeNorm(a, b);
+        const double c = a / rho, s = b / rho;
+        cs[q - lo] = c;
+        sn[q - lo] = s;
+        for (int j = lo; j <= q; ++j) {
+          const double lj = L[q + j * ld], xj = xd[j];
+          L[q + j * ld] = c * lj + s * xj;
+          xd[j] = -s * lj + c * xj;
+        }
+        rotateW(q, c, s);
+      }
+      int j = 0;
+      for (; j + N <= lo; j += N) {
+        ei::PacketBlock<Packet, N> blk;
+        for (int k = 0; k < N; ++k) blk.packet[k] = ei::ploadu<Packet>(L + lo + (j + k) * ld);
+        ei::ptranspose(blk);  // blk.packet[i]: row lo + i, columns j .. j + N - 1
+        Packet xv = ei::ploadu<Packet>(xd + j);
+        for (int i = N - 1; i >= 0; --i) {
+          const Packet c = ei::pset1<Packet>(cs[i]), s = ei::pset1<Packet>(sn[i]);
+          const Packet l = blk.packet[i];
+          blk.packet[i] = ei::padd(ei::pmul(c, l), ei::pmul(s, xv));
+          xv = ei::psub(ei::pmul(c, xv), ei::pmul(s, l));
+        }
+        ei::ptranspose(blk);
+        for (int k = 0; k < N; ++k) ei::pstoreu(L + lo + (j + k) * ld, blk.packet[k]);
+        ei::pstoreu(xd + j, xv);
+      }
+      for (; j < lo; ++j) {
+        double xj = xd[j];
+        for (int i = N - 1; i >= 0; --i) {
+          const double l = L[lo + i + j * ld];
+          L[lo + i + j * ld] = cs[i] * l + sn[i] * xj;
+          xj = -sn[i] * l + cs[i] * xj;
+        }
+        xd[j] = xj;
+      }
+      p = lo - 1;
+    }
+  }
+  for (; p >= 0; --p) {
+    const double b = x[p];
+    if (b == 0.0) continue;
+    const double a = B.L(p, p);
+    const double rho = planeNorm(a, b);
+    const double c = a / rho, s = b / rho;
+    rotate(B.L.row(p).head(p + 1), x.head(p + 1), c, s);
+    rotateW(p, c, s);
   }
 }
 
