@@ -5,6 +5,7 @@
 // two points (a reach scenario, launch_scripts/bench_loop.sh): one participant for the whole run,
 // where a new hqp-target per target would make every process of the graph discover a new
 // participant each time.
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -166,12 +167,12 @@ int run(int argc, char** argv) {
       const auto end = duration_s > 0
                            ? clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(duration_s))
                            : clock::time_point::max();
-      std::vector<double> other = alternate;
+      std::array<double, 3> other = {alternate[0], alternate[1], alternate[2]};
       size_t published = 1;
       for (auto next = clock::now() + period; next < end; next += period) {
         if (wait_for_shutdown(std::chrono::duration_cast<std::chrono::milliseconds>(next - clock::now()))) break;
         auto& p = target.pose().position();
-        const std::vector<double> current = {p.x(), p.y(), p.z()};
+        const std::array<double, 3> current = {p.x(), p.y(), p.z()};
         p.x(other[0]);
         p.y(other[1]);
         p.z(other[2]);
