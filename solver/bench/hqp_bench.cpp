@@ -81,6 +81,9 @@ Options:
   --no-multipliers HCOD with compute_multipliers = false (the default)
   --keep-going     time even after a MISMATCH (exit status is still 1)
   --skip-verify    no verification pass (for profiling the timed loop only; prints UNVERIFIED)
+  --stages         after the table, the HCOD rows' mean iterations per stage (each level's,
+                   the minimum-norm stage's) and of the time warm start's replay
+                   (Result::stage_iterations): where a case's iterations go
   --json           print one JSON object (cases, rows, targets) instead of the table
   --help           this text
 )";
@@ -96,6 +99,7 @@ struct Config {
   bool keep_going = false;
   bool verify = true;
   bool json = false;
+  bool stages = false;
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -292,6 +296,9 @@ struct Measurement {
   std::vector<double> decomposition_us, warm_start_us, active_search_us;  // Result::timings split (HCOD)
   double iterations_mean = 0;
   int iterations_max = 0;
+  std::vector<double> stage_iterations_mean;  // Result::stage_iterations, mean per solve (HCOD)
+  double replay_iterations_mean = 0;          // iterations outside the stages: the replay
+  std::vector<std::string> stage_names;       // the first problem's level names, then "min-norm"
   int non_optimal = 0;
   double median = NAN, p99 = NAN, solver_median = NAN, min = NAN;
   double clean_median = NAN, clean_p99 = NAN;
@@ -366,6 +373,14 @@ Measurement measure(const BenchCase& c, const Method& m, const Config& cfg) {
     out.active_search_us.push_back(r.timings.active_search_us);
     iter_sum += r.iterations;
     out.iterations_max = std::max(out.iterations_max, r.iterations);
+    if (out.stage_iterations_mean.size() < r.stage_iterations.size())
+      out.stage_iterations_mean.resize(r.stage_iterations.size(), 0.0);  // sums until the end
+    long in_stages = 0;
+    for (std::size_t k = 0; k < r.stage_iterations.size(); ++k) {
+      out.stage_iterations_mean[k] += r.stage_iterations[k];
+      in_stages += r.stage_iterations[k];
+    }
+    if (!r.stage_iterations.empty()) out.replay_iterations_mean += static_cast<double>(r.iterations - in_stages);
     if (r.status != Status::Optimal) ++out.non_optimal;
   };
 
@@ -399,6 +414,10 @@ Measurement measure(const BenchCase& c, const Method& m, const Config& cfg) {
   }
   const std::size_t n = out.wall_us.size();
   out.iterations_mean = n ? static_cast<double>(iter_sum) / static_cast<double>(n) : 0;
+  for (double& x : out.stage_iterations_mean) x = n ? x / static_cast<double>(n) : 0;
+  out.replay_iterations_mean = n ? out.replay_iterations_mean / static_cast<double>(n) : 0;
+  for (const hqp::Level& L : c.problems.front().levels) out.stage_names.push_back(L.name.empty() ? "level" : L.name);
+  out.stage_names.push_back("min-norm");
   out.median = median(out.wall_us);
   out.p99 = percentile(out.wall_us, 0.99);
   out.min = n ? *std::min_element(out.wall_us.begin(), out.wall_us.end()) : NAN;
@@ -576,6 +595,7 @@ int main(int argc, char** argv) {
       else if (a == "--keep-going") cfg.keep_going = true;
       else if (a == "--skip-verify") cfg.verify = false;
       else if (a == "--json") cfg.json = true;
+      else if (a == "--stages") cfg.stages = true;
       else {
         std::fprintf(stderr, "hqp-bench: unknown option %s (see --help)\n", a.c_str());
         return 2;
@@ -712,7 +732,14 @@ int main(int argc, char** argv) {
            ",\"active_search_median_us\":" + num(median(m.active_search_us)) + ",\"allocations_per_solve\":" +
            num(static_cast<double>(m.allocations) / static_cast<double>(m.wall_us.size())) +
            ",\"iterations_mean\":" + num(m.iterations_mean) + ",\"iterations_max\":" + std::to_string(m.iterations_max) +
-           ",\"non_optimal\":" + std::to_string(m.non_optimal) + "}";
+           ",\"non_optimal\":" + std::to_string(m.non_optimal);
+      if (!m.stage_iterations_mean.empty()) {
+        o += ",\"stage_iterations_mean\":[";
+        for (std::size_t k = 0; k < m.stage_iterations_mean.size(); ++k)
+          o += (k ? "," : "") + num(m.stage_iterations_mean[k]);
+        o += "],\"replay_iterations_mean\":" + num(m.replay_iterations_mean);
+      }
+      o += "}";
     }
     o += "],\"targets\":[";
     for (std::size_t i = 0; i < targets.size(); ++i) {
@@ -754,6 +781,16 @@ int main(int argc, char** argv) {
                   m.case_name.c_str(), m.method.c_str(), m.median, m.p99, m.min, cell(m.clean_median).c_str(),
                   cell(m.clean_p99).c_str(),
                   preempt_pct, m.iterations_mean, allocs, m.wall_us.size(), status.c_str());
+    }
+    if (cfg.stages) {
+      std::printf("\nMean iterations per solve, by stage (Result::stage_iterations; replay: the time warm start's):\n");
+      for (const auto& m : ms) {
+        if (!m.applicable || m.stage_iterations_mean.empty()) continue;
+        std::printf("  %-12s %-14s", m.case_name.c_str(), m.method.c_str());
+        for (std::size_t k = 0; k < m.stage_iterations_mean.size(); ++k)
+          std::printf(" | %s %.2f", k < m.stage_names.size() ? m.stage_names[k].c_str() : "?", m.stage_iterations_mean[k]);
+        std::printf(" | replay %.2f\n", m.replay_iterations_mean);
+      }
     }
     std::printf("\n(median/p99/min: every timed solve, steady_clock around solve(); clean: the solves without an\n"
                 " involuntary context switch; preem: share of solves preempted; iters: mean active-set iterations\n"

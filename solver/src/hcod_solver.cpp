@@ -220,6 +220,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
     r.status = Status::InvalidInput;
     r.message = error.message;
     r.iterations = 0;
+    std::fill(r.stage_iterations.begin(), r.stage_iterations.end(), 0);
     r.warm_start = WarmStart::Cold;
     r.timings = {};
     reset();
@@ -256,6 +257,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
   Status status;
   const bool equality_fast = equality_only && options_.damping == 0.0;
   res.warm_start = WarmStart::Cold;
+  std::fill(res.stage_iterations.begin(), res.stage_iterations.end(), 0);
   if (equality_fast) {
     status = detail::solveEqualityOnly(*ws_, options_);
     if (status == Status::InvalidInput) return refuseNonFinite();

@@ -245,6 +245,53 @@ TEST(HcodRandom, ScaledIdentityLastLevelMatchesCascade) {
   EXPECT_GT(nonzero_targets, 20);
 }
 
+TEST(HcodRandom, StageIterationsAddUpToTheSearchsIterations) {
+  // Result::stage_iterations: one entry per level and one for the minimum-norm stage; a cold
+  // solve's iterations are all in the stages, a warm one's also in the replay before them; the
+  // equality-only fast path and a scaled-identity last level leave the minimum-norm stage at 0.
+  HcodSolver cold;
+  SolverOptions warm_options;
+  warm_options.time_warm_start = true;
+  HcodSolver warm(warm_options);
+  int with_min_norm = 0, replayed = 0;
+  for (int c = 0; c < 60; ++c) {
+    const std::uint32_t seed = 28000 + c;
+    std::mt19937 rng(seed);
+    const Problem p = randomHlsp(mediumLayout(rng), rng);
+    cold.reset();
+    const Result& r = cold.solve(p);
+    ASSERT_EQ(r.status, Status::Optimal) << "seed " << seed;
+    ASSERT_EQ(r.stage_iterations.size(), p.levels.size() + 1) << "seed " << seed;
+    int sum = 0;
+    for (int it : r.stage_iterations) {
+      EXPECT_GE(it, 0) << "seed " << seed;
+      sum += it;
+    }
+    EXPECT_EQ(sum, r.iterations) << "seed " << seed;
+    with_min_norm += r.stage_iterations.back() > 0;
+    // The same problem again with the time warm start: certified by the replay, or searched
+    // from it; its stages never count more than the solve.
+    warm.solve(p);
+    const Result& w = warm.solve(p);
+    ASSERT_EQ(w.status, Status::Optimal) << "seed " << seed;
+    int wsum = 0;
+    for (int it : w.stage_iterations) wsum += it;
+    EXPECT_LE(wsum, w.iterations) << "seed " << seed;
+    replayed += wsum < w.iterations;
+  }
+  EXPECT_GT(with_min_norm, 10);  // the family has stacks whose minimum-norm stage runs
+  EXPECT_GT(replayed, 30);       // and the replay certifies most re-solves
+  // Equality-only stack: the fast path, no iteration anywhere.
+  std::mt19937 rng(28999);
+  RandomHlspOptions eq = randomLayout(rng, 10, 20, /*equality_only=*/true, 4);
+  const Problem pe = randomHlsp(eq, rng);
+  cold.reset();
+  const Result& re = cold.solve(pe);
+  ASSERT_EQ(re.status, Status::Optimal);
+  EXPECT_EQ(re.iterations, 0);
+  for (int it : re.stage_iterations) EXPECT_EQ(it, 0);
+}
+
 /// An equality level of `rows` rows: rank_free independent of the levels
 /// above, rank_linked built from their rows.
 RandomLevelSpec equalityLevelSpec(int rows, int rank_free, int rank_linked) {

@@ -61,6 +61,12 @@ struct Result {
   /// Filled by the HCOD solver; baselines may leave it empty.
   std::vector<Eigen::VectorXd> lambda;
   int iterations = 0;
+  /// The active search's iterations per stage (HCOD solver; size levels + 1): stage k < levels
+  /// solves level k (its rows in least squares, the higher levels' slacks frozen), stage
+  /// `levels` is the minimum-norm stage (0 where it is not needed: equality stacks, a last level
+  /// that fixes u). iterations minus their sum is the time warm start's replay of the previous
+  /// active set. For diagnostics (which stage a path spends its iterations in).
+  std::vector<int> stage_iterations;
   WarmStart warm_start = WarmStart::Cold;
   SolveTimings timings;
   double solve_us() const { return timings.total_us; }

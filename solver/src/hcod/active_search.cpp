@@ -58,12 +58,18 @@ Status ActiveSearch::run() {
                   : implicit_certified_ ? WarmStart::CertifiedImplicit
                                         : WarmStart::CertifiedExplicit;
   if (first == stages) return Status::Optimal;
-  for (int k = first; k < ws_.levels; ++k) {
+  std::vector<int>& per_stage = ws_.result.stage_iterations;  // zeroed by the solver
+  auto stage = [&](int k) {
+    const int before = ws_.iterations;
     const Status s = solveLevel(k, continue_replayed_ && k == first);
+    per_stage[k] = ws_.iterations - before;
+    return s;
+  };
+  for (int k = first; k < ws_.levels; ++k) {
+    const Status s = stage(k);
     if (s != Status::Optimal) return s;
   }
-  if (min_norm_stage_ && !(last_level_lambda_kept_ && minimumNormStageMovesNothing()))
-    return solveLevel(ws_.levels, continue_replayed_ && first == ws_.levels);
+  if (min_norm_stage_ && !(last_level_lambda_kept_ && minimumNormStageMovesNothing())) return stage(ws_.levels);
   return Status::Optimal;
 }
 

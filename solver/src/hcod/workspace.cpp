@@ -102,6 +102,7 @@ bool Workspace::resize(const Problem& p) {
     result.w.resize(L);
     result.active.resize(L);
     result.lambda.resize(L);
+    result.stage_iterations.assign(L + 1, 0);
     result.message.reserve(256);
   }
 
