@@ -1,7 +1,8 @@
 // hqp-run-summary: summary of an hqp-record JSONL recording of the TALOS graph (or any robot):
 // at every recorded robot_state, the joint-limit violation, the smallest collision distance and
-// the hand error to the current task target; the drift of the feet and the CoM from the first
-// state; solver statistics from solver_diagnostics. Usage: hqp-run-summary --help.
+// the hand error to the hand target published last before the state's stamp; the drift of the
+// feet and the CoM from the first state; solver statistics from solver_diagnostics.
+// Usage: hqp-run-summary --help.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,7 +10,6 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -40,6 +40,14 @@ std::vector<std::string> split(const std::string& s) {
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+/// A sample's header.stamp [s]; 0 when it has none.
+double stampOf(const Json& d) {
+  if (!d.is_object() || !d.contains("header") || !d["header"].is_object() || !d["header"].contains("stamp")) return 0;
+  const Json& st = d["header"]["stamp"];
+  if (!st.is_object()) return 0;
+  return st.value("sec", 0.0) + 1e-9 * st.value("nanosec", 0.0);
 }
 
 hqp::runcheck::StateSample sampleOf(const Json& d) {
@@ -101,9 +109,47 @@ int main(int argc, char** argv) {
     std::ifstream in(recording);
     if (!in) throw std::runtime_error("cannot read " + recording);
 
-    std::optional<Eigen::Vector3d> target;
-    struct Segment { Eigen::Vector3d target; double final_error = NAN; long states = 0; };
+    // The hand targets, in the order of their publication stamps. A state belongs to the target
+    // published last before its own stamp: the recorder may receive a target seconds after the
+    // solver did (a reliable sample repaired at the writer's next heartbeat, 3 s by default), and
+    // in file order the states meanwhile, already on their way to the new target, counted as the
+    // old one's end (a demo run read 0.23 m for a target the hand had reached to 1e-7).
+    struct Segment {
+      Eigen::Vector3d target;
+      double stamp = 0;           // publication [s]
+      double final_error = NAN;   // at the state with the latest stamp in it
+      double last_state = -INFINITY;
+      long states = 0;
+    };
     std::vector<Segment> segments;
+    {
+      std::ifstream scan(recording);
+      int scan_line = 0;
+      for (std::string line; std::getline(scan, line);) {
+        ++scan_line;
+        if (line.find("task_targets") == std::string::npos) continue;  // most lines: no parse
+        Json rec;
+        try {
+          rec = Json::parse(line);
+        } catch (const std::exception&) {
+          continue;  // a line cut by a kill: the main pass counts it
+        }
+        try {
+          if (!rec.is_object() || rec.value("topic", "") != "task_targets") continue;
+          const Json& d = rec.at("data");
+          if (d.value("task", "") != hand_task) continue;
+          const Json& p = d.at("pose").at("position");
+          double stamp = stampOf(d);
+          if (!(stamp > 0)) stamp = rec.value("t", 0.0);  // a sample without a stamp: its reception
+          segments.push_back(
+              {Eigen::Vector3d(p.at("x").get<double>(), p.at("y").get<double>(), p.at("z").get<double>()), stamp});
+        } catch (const std::exception& e) {
+          throw std::runtime_error(recording + ": line " + std::to_string(scan_line) + ": " + e.what());
+        }
+      }
+      std::stable_sort(segments.begin(), segments.end(),
+                       [](const Segment& a, const Segment& b) { return a.stamp < b.stamp; });
+    }
     constexpr double kBelowTolerance = 1e-9;  // [m]
     long states = 0, below_ds = 0, bad_lines = 0;
     double max_violation = 0, min_distance = INFINITY;
@@ -135,11 +181,7 @@ int main(int argc, char** argv) {
       try {
         const std::string topic = rec.value("topic", "");
         const Json& d = rec["data"];
-        if (topic == "task_targets" && d.value("task", "") == hand_task) {
-          const Json& p = d["pose"]["position"];
-          target = Eigen::Vector3d(p["x"].get<double>(), p["y"].get<double>(), p["z"].get<double>());
-          segments.push_back({*target, NAN, 0});
-        } else if (topic == "robot_state") {
+        if (topic == "robot_state") {
           const Eigen::VectorXd q = checker.configuration(sampleOf(d));
           const hqp::runcheck::StateMetrics m = checker.check(q);
           ++states;
@@ -180,10 +222,18 @@ int main(int argc, char** argv) {
             feet_rot_drift = std::max(feet_rot_drift, hqp::runcheck::rotationAngle(feet0[k].linear(), X.linear()));
           }
           com_drift = std::max(com_drift, (checker.com() - com0).norm());
-          if (target) {
-            hand_error = (checker.framePose(hand_frame).translation() - *target).norm();
-            segments.back().final_error = hand_error;
-            ++segments.back().states;
+          const double stamp = stampOf(d);
+          const auto after = std::upper_bound(segments.begin(), segments.end(), stamp,
+                                              [](double t, const Segment& s) { return t < s.stamp; });
+          if (after != segments.begin()) {
+            Segment& seg = *(after - 1);
+            const double error = (checker.framePose(hand_frame).translation() - seg.target).norm();
+            if (stamp >= seg.last_state) {
+              seg.last_state = stamp;
+              seg.final_error = error;
+            }
+            ++seg.states;
+            if (after == segments.end()) hand_error = error;  // the last target's
           }
         } else if (topic == "solver_diagnostics") {
           ++diags;

@@ -53,6 +53,10 @@ set_tests_properties(tools_timer_probe PROPERTIES LABELS components TIMEOUT 30)
 add_test(NAME tools_run_summary_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_summary_input.sh ${CMAKE_BINARY_DIR}/bin
                  ${CMAKE_SOURCE_DIR}/geometry/robots/talos/talos_reduced.urdf)
+# hqp-run-summary's targets by publication stamp (a target received after later states).
+add_test(NAME tools_run_summary_segments
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_summary_segments.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_SOURCE_DIR}/geometry/robots/talos ${CMAKE_SOURCE_DIR}/tests/data/run_summary/two_talos_states.jsonl)
 
 set_tests_properties(dds_common dds_roundtrip dds_liveliness dds_hqp_topic PROPERTIES
   ENVIRONMENT "${HQP_DDS_TEST_ENV}" LABELS dds)

@@ -26,5 +26,7 @@ printf '{"topic":"robot_state","t":1,"da\n{"topic":"robot_state","t":1,"data":{"
 expect "fields.jsonl: line 2: " "$work/fields.jsonl"
 printf '{"topic":"solver_diagnostics","t":1,"data":{"solve_time":"fast"}}\n' > "$work/diag.jsonl"
 expect "diag.jsonl: line 1: [json.exception.type_error" "$work/diag.jsonl"
+printf '{"topic":"task_targets","t":1,"data":{"task":"right_hand","pose":{}}}\n' > "$work/target.jsonl"
+expect "target.jsonl: line 1: [json.exception.out_of_range" "$work/target.jsonl"
 expect "cannot" "$work/missing.jsonl"
 exit $((failures > 0))
