@@ -188,6 +188,10 @@ TEST(Qos, PresetsMatchTheDocumentation) {
   const auto l = latched_reader_qos();
   EXPECT_EQ(l.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(l.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  // A late joiner's sample comes with the next heartbeat: 100 ms, not Fast DDS's 3 s.
+  const auto lw = latched_writer_qos();
+  EXPECT_EQ(lw.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(lw.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 100000000));
 }
 
 TEST(Registry, KnowsEveryMessageWithRos2TypeNames) {

@@ -51,6 +51,10 @@ fdds::DataReaderQos stream_reader_qos(const StreamTiming& timing) {
 fdds::DataWriterQos latched_writer_qos(int depth) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_latched(q, depth);
+  // A reader that matches after the write (a late joiner, or one whose discovery finishes after
+  // it) gets the sample at the writer's next heartbeat. Fast DDS's default period, 3 s, was how
+  // long a target took to reach an hqp-record started before hqp-target (3.14 s in three runs).
+  q.reliable_writer_qos().times.heartbeatPeriod = to_duration(kLatchedHeartbeat);
   return q;
 }
 

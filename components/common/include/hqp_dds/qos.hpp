@@ -6,7 +6,8 @@
 //            milliseconds that its peer is dead or stalled (the matched count only drops when
 //            the participant lease expires).
 //  latched - task_targets and configuration: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST depth per
-//            instance: a late joiner gets the latest sample of every instance.
+//            instance: a late joiner gets the latest sample of every instance, within the
+//            writer's heartbeat period (kLatchedHeartbeat; Fast DDS's default is 3 s).
 //
 // Compatibility (DDS request/offer): a writer's deadline and lease must be <= the reader's.
 #pragma once
@@ -34,6 +35,7 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d);
 fdds::DataWriterQos stream_writer_qos(const StreamTiming& timing = {});
 fdds::DataReaderQos stream_reader_qos(const StreamTiming& timing = {});
 
+inline constexpr std::chrono::milliseconds kLatchedHeartbeat{100};
 fdds::DataWriterQos latched_writer_qos(int depth = 1);
 fdds::DataReaderQos latched_reader_qos(int depth = 1);
 
