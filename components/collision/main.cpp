@@ -87,7 +87,7 @@ int run(int argc, char** argv) {
     DamperBlockBuilder builder(model, collision, cfg.damper, {cfg.block_id, cfg.level, cfg.level_name},
                                DamperRows{cfg.plane_rows, cfg.plane});
 
-    const dds::StreamTiming timing = tools::stream_timing_ms(cfg.deadline_ms, cfg.lease_ms);
+    const dds::StreamTiming timing = dds::stream_timing_ms(cfg.deadline_ms, cfg.lease_ms);
     dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant participant(opts, "collision");
     dds::Writer<msg::ConstraintBlock> writer(

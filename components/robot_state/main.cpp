@@ -110,7 +110,7 @@ int run(int argc, char** argv) {
               cfg.initial_posture.empty() ? "neutral" : cfg.initial_posture);
     SimulatedRobot robot(model, q0, 1.0 / cfg.rate_hz);
 
-    const dds::StreamTiming timing = tools::stream_timing_ms(cfg.deadline_ms, cfg.lease_ms);
+    const dds::StreamTiming timing = dds::stream_timing_ms(cfg.deadline_ms, cfg.lease_ms);
     CommandInput commands(layout);  // outlives the reader that calls it
     dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     dds::Participant participant(opts, "robot_state");

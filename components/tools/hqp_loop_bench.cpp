@@ -62,9 +62,6 @@ const char* kUsage =
     "Prints latency figures of the running graph (see the header of hqp_loop_bench.cpp).\n"
     "Exit 0, 1 if 100 tracking commands did not arrive within --wait, 2 on bad arguments.\n\n";
 
-double sysNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 double stampOf(const std_msgs::msg::Header& h) { return h.stamp().sec() + 1e-9 * h.stamp().nanosec(); }
 
 struct Rec {
@@ -84,7 +81,7 @@ class Recorder : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&msg_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      Rec r{0, 0, sysNow(), 0, 0};
+      Rec r{0, 0, systemNow(), 0, 0};
       if (!fill_(msg_, r)) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       if (on_) recs_.push_back(r);
@@ -115,21 +112,7 @@ class Recorder : public fdds::DataReaderListener {
   std::vector<Rec> recs_;
 };
 
-struct Stats {
-  double median = NAN, p99 = NAN, max = NAN;
-  size_t n = 0;
-};
-Stats stats(std::vector<double> v) {
-  Stats s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.median = cli::quantileSorted(v, 0.5);
-  s.p99 = cli::quantileSorted(v, 0.99);
-  s.max = v.back();
-  return s;
-}
-void row(const char* name, const Stats& s) {
+void row(const char* name, const cli::Summary& s) {
   std::printf("  %-34s %9.1f %9.1f %9.1f %9zu\n", name, s.median * 1e6, s.p99 * 1e6, s.max * 1e6, s.n);
 }
 
@@ -142,10 +125,11 @@ void printMissEvents(const std::vector<MissEvent>& events, double T, const std::
   if (events.empty()) return;
   size_t with_late = 0, machine_events = 0, machine_misses = 0, misses = 0;
   const double margin = 0.5 * kMissEventGap * T;
+  auto machines = [&](const MissEvent& e) { return stallAccountsFor(e, stallsNear(e, *stalls, margin), T, probe_period); };
   for (const MissEvent& e : events) {
     with_late += e.longest_period > 0;
     misses += e.misses;
-    if (stalls && stallAccountsFor(e, stallsNear(e, *stalls, margin), T, probe_period)) {
+    if (stalls && machines(e)) {
       ++machine_events;
       machine_misses += e.misses;
     }
@@ -313,20 +297,21 @@ int run(int argc, char** argv) {
       }
     }
 
-    const Stats se2e = stats(e2e), scyc = stats(cycle), ssol = stats(solve), str = stats(transport);
+    const cli::Summary se2e = cli::summarize(e2e), scyc = cli::summarize(cycle), ssol = cli::summarize(solve),
+                       str = cli::summarize(transport), scoll = cli::summarize(coll);
     std::printf("hqp-loop-bench: %s, %.0f s at %.0f Hz (nominal)\n", p.topic_name("").c_str(), duration_s, rate);
     std::printf("  %-34s %9s %9s %9s %9s\n", "[us]", "median", "p99", "max", "samples");
     row("end-to-end state -> command", se2e);
     row("  solver cycle (diagnostics)", scyc);
     row("    of which HQP solve", ssol);
     row("  transport + wake-ups (e2e - cycle)", str);
-    row("state -> this reader", stats(state_rx));
-    row("collision block (state -> block here)", stats(coll));
-    row("state period", stats(period));
+    row("state -> this reader", cli::summarize(state_rx));
+    row("collision block (state -> block here)", scoll);
+    row("state period", cli::summarize(period));
     std::printf("  share of the median end-to-end: solver %.0f%% (HQP solve %.0f%%), transport %.0f%%; collision "
                 "runs beside it (its median is %.0f%% of the period)\n",
                 100 * scyc.median / se2e.median, 100 * ssol.median / se2e.median, 100 * str.median / se2e.median,
-                100 * stats(coll).median / T);
+                100 * scoll.median / T);
     std::printf("  states %zu, commands %zu (hold %zu), unanswered states %zu (%zu of them solved: diagnostics, but "
                 "no command, arrived), late periods (> 1.5 T) %zu, state seq gaps here %zu\n",
                 S.size(), C.size(), holds, unanswered, unanswered_with_diag, late, gaps);
@@ -334,16 +319,13 @@ int run(int argc, char** argv) {
                 se2e.p99 < 1e-3 ? "met" : "NOT met", unanswered + late);
     std::vector<Stall> stalls;
     if (probe) {
+      probe->printSummary();
       stalls = probe->stalls();
-      double longest = 0;
-      for (Stall& s : stalls) {
-        longest = std::max(longest, s.end - s.begin);
-        if (!S.empty()) {  // onto the events' clock
-          s.begin -= S.front().stamp;
-          s.end -= S.front().stamp;
-        }
+      const double t0 = S.empty() ? 0.0 : S.front().stamp;
+      for (Stall& s : stalls) {  // onto the events' clock
+        s.begin -= t0;
+        s.end -= t0;
       }
-      probe->printSummary(stalls.size(), longest);
     }
     printMissEvents(groupMisses(misses, kMissEventGap * T), T, probe ? &stalls : nullptr, probe_period_us * 1e-6);
     return 0;

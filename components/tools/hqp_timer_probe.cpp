@@ -31,7 +31,6 @@ const char* kUsage =
     "Run it pinned (taskset -c N) and with the priority of the loop it stands for.\n"
     "Exit 0, 2 on bad arguments.\n\n";
 
-
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -66,15 +65,13 @@ int run(int argc, char** argv) {
   const long periods = std::max(1L, std::lround(duration_s / T));
   const double start = systemNow();
   ProbeRecord rec = probeLoop(T, periods, 0.5 * T);
-  std::vector<double>& lateness = rec.lateness;
   std::vector<Miss> misses;
   for (const Stall& s : rec.stalls) misses.push_back({s.end - start, T + (s.end - s.begin)});
-  std::sort(lateness.begin(), lateness.end());
+  const cli::Summary late = cli::summarize(std::move(rec.lateness));
   const std::vector<MissEvent> events = groupMisses(misses, kMissEventGap * T);
   std::printf("hqp-timer-probe: %ld periods of %.0f us: wake-up lateness median %.1f us, p99 %.1f us, max %.1f us; "
               "%zu period(s) missed (> T/2 late) in %zu event(s)\n",
-              periods, period_us, cli::quantileSorted(lateness, 0.5) * 1e6, cli::quantileSorted(lateness, 0.99) * 1e6,
-              lateness.back() * 1e6, misses.size(), events.size());
+              periods, period_us, late.median * 1e6, late.p99 * 1e6, late.max * 1e6, misses.size(), events.size());
   for (const MissEvent& e : largestEvents(events, kListedMissEvents)) {
     std::printf("  at %7.3f s: %zu missed over %.1f ms, woken up to %.2f ms late\n", e.start, e.misses,
                 (e.end - e.start) * 1e3, (e.longest_period - T) * 1e3);

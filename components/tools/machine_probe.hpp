@@ -35,7 +35,8 @@ class MachineProbe {
  public:
   // Woken every period_s: a stall of the machine of 1.25 period_s or more covers one of its
   // deadlines by period_s / 4 at least, the lateness that counts as a stall.
-  MachineProbe(int priority, double period_s, double duration_s) : priority_(priority), period_(period_s) {
+  MachineProbe(int priority, double period_s, double duration_s)
+      : priority_(priority), period_(period_s), stall_(0.25 * period_s) {
     cpu_set_t set;
     CPU_ZERO(&set);
     if (sched_getaffinity(0, sizeof set, &set) == 0)
@@ -51,7 +52,7 @@ class MachineProbe {
     for (size_t i = 0; i < cpus_.size(); ++i)
       threads_.emplace_back([this, i] {
         refused_[i] = pinAndPrioritise(cpus_[i], priority_);
-        records_[i] = probeLoop(period_, std::numeric_limits<long>::max(), 0.25 * period_, cpus_[i], &stop_, reserve_);
+        records_[i] = probeLoop(period_, std::numeric_limits<long>::max(), stall_, cpus_[i], &stop_, reserve_);
       });
   }
   void stop() {
@@ -64,20 +65,23 @@ class MachineProbe {
     for (const ProbeRecord& r : records_) all.insert(all.end(), r.stalls.begin(), r.stalls.end());
     return all;
   }
-  // One line: where the probes ran, their lateness, what was refused.
-  void printSummary(size_t stall_count, double longest) const {
+  // One line: where the probes ran, their lateness and stalls; then what was refused.
+  void printSummary() const {
     unsigned mask = 0;
     std::vector<double> late;
+    std::size_t stalls = 0;
+    double longest = 0;
     for (size_t i = 0; i < cpus_.size(); ++i) {
       mask |= 1u << cpus_[i];
       late.insert(late.end(), records_[i].lateness.begin(), records_[i].lateness.end());
+      stalls += records_[i].stalls.size();
+      for (const Stall& s : records_[i].stalls) longest = std::max(longest, s.end - s.begin);
     }
-    std::sort(late.begin(), late.end());
+    const cli::Summary l = cli::summarize(std::move(late));
     std::printf("  machine probe (SCHED_FIFO %d, a thread on each of CPUs %s woken every %.0f us, %zu wake-ups): lateness "
                 "median %.1f us, p99 %.1f us, max %.1f us; %zu stall(s) (woken > %.0f us late), longest %.2f ms\n",
-                priority_, cpuList(mask).c_str(), period_ * 1e6, late.size(), cli::quantileSorted(late, 0.5) * 1e6,
-                cli::quantileSorted(late, 0.99) * 1e6, late.empty() ? NAN : late.back() * 1e6, stall_count,
-                0.25 * period_ * 1e6, longest * 1e3);
+                priority_, cpuList(mask).c_str(), period_ * 1e6, l.n, l.median * 1e6, l.p99 * 1e6, l.max * 1e6, stalls,
+                stall_ * 1e6, longest * 1e3);
     for (size_t i = 0; i < cpus_.size(); ++i)
       if (!refused_[i].empty())
         std::printf("  machine probe, CPU %d: NOT set as asked (%s): its stalls do not stand for the machine's\n",
@@ -86,7 +90,7 @@ class MachineProbe {
 
  private:
   int priority_;
-  double period_;
+  double period_, stall_;  // the probe's period; a wake-up later than stall_ is a stall
   long reserve_ = 0;
   std::vector<int> cpus_;
   std::vector<ProbeRecord> records_;

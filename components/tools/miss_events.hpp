@@ -41,7 +41,8 @@ inline std::vector<MissEvent> groupMisses(std::vector<Miss> misses, double gap) 
 }
 
 /// A stall of the machine seen by a timer probe (timer_probe.hpp): a SCHED_FIFO thread above the
-/// whole graph that should have woken at `begin` woke at `end` (more than half a period late).
+/// whole graph that should have woken at `begin` woke at `end`, later than the probe's stall
+/// threshold (hqp-timer-probe: half its period; hqp-loop-bench's machine probe: a quarter).
 struct Stall {
   double begin = 0, end = 0;  // [s], on the events' clock
   int cpu = -1;               // the probe thread's CPU

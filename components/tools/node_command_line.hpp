@@ -2,7 +2,6 @@
 // flags, the real-time flags, then the process's own flags (and configuration file).
 #pragma once
 
-#include <chrono>
 #include <exception>
 #include <iostream>
 #include <stdexcept>
@@ -12,7 +11,6 @@
 #include "cli_args.hpp"
 #include "hqp_dds/log.hpp"
 #include "hqp_dds/options.hpp"
-#include "hqp_dds/qos.hpp"
 #include "hqp_dds/realtime.hpp"
 
 namespace hqp::tools {
@@ -42,13 +40,6 @@ int parse_node_command_line(const char* program, int argc, char** argv, const ch
     return 2;
   }
   return -1;
-}
-
-// A stream's deadline and liveliness lease given in milliseconds (0: none / infinite), as the
-// processes' configurations hold them (checked finite and in range there).
-inline dds::StreamTiming stream_timing_ms(double deadline_ms, double lease_ms) {
-  auto ns = [](double ms) { return std::chrono::nanoseconds(static_cast<long long>(ms * 1e6)); };
-  return dds::StreamTiming{ns(deadline_ms), ns(lease_ms)};
 }
 
 }  // namespace hqp::tools

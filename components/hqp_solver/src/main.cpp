@@ -115,8 +115,7 @@ int main(int argc, char** argv) {
       printStack(c);
       return 0;
     }
-    options.timing.deadline = std::chrono::microseconds(static_cast<long>(args.deadline_ms * 1e3));
-    options.timing.liveliness_lease = std::chrono::microseconds(static_cast<long>(args.lease_ms * 1e3));
+    options.timing = hqp::dds::stream_timing_ms(args.deadline_ms, args.lease_ms);
     hqp::install_shutdown_handlers();
     hqp::dds::apply_realtime(realtime);  // before the participant: its threads inherit it
     hqp::solver_node::SolverNode node(std::move(stack), options);

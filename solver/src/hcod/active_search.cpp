@@ -397,10 +397,11 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
   };
   ws_.g.setZero();
   // In the last level's stage these are that level's multipliers at this point (as
-  // levelMultipliers computes them): kept for minimumNormStageMovesNothing.
+  // levelMultipliers computes them), written for every row of the blocks: kept for
+  // minimumNormStageMovesNothing, which reads only those rows (inactive rows' entries may be
+  // stale; level_lambda_valid stays 0, so the lexicographic rule computes the level afresh).
   Eigen::VectorXd* kept =
       own >= 0 && min_norm_stage_ && current_level_ == ws_.levels - 1 ? &ws_.level_lambda[current_level_] : nullptr;
-  if (kept) kept->setZero();
   if (own >= 0) {
     // Own rows: the multiplier is the slack itself (eq. 38), lambda = w.
     const Block& B = ws_.blocks[own];

@@ -37,10 +37,14 @@ bool addsRank(double rho, double row_norm, double threshold) {
 /// applied to the columns on its left a packet's width at a time, as a square
 /// block of L loaded by columns and transposed in registers into row segments
 /// (same arithmetic on each entry, in the same order).
+// GCC warns that a SIMD type's attributes are dropped as a template argument (PacketBlock's
+// Packet8d, as inside Eigen itself); the layout is the type's, nothing is lost.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"
 void foldDependentRow(Block& B, RowRef x, int wcol, int m, double* t = nullptr) {
   namespace ei = Eigen::internal;
   using Packet = ei::packet_traits<double>::type;
-  constexpr int N = ei::unpacket_traits<Packet>::size;
+  constexpr int N = ei::packet_traits<double>::size;
   double* L = B.L.data();
   const Eigen::Index ld = B.L.outerStride();
   double* xd = x.data();
@@ -64,8 +68,7 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m, double* t = nullptr) 
         sn[q - lo] = 0.0;
         if (b == 0.0) continue;
         const double a = L[q + q * ld];
-        const double rho = planeNorm(a, b);
-        const double c = a / rho, s = b / rho;
+        const auto [c, s, rho] = planeRotation(a, b);
         cs[q - lo] = c;
         sn[q - lo] = s;
         for (int j = lo; j <= q; ++j) {
@@ -107,12 +110,12 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m, double* t = nullptr) 
     const double b = x[p];
     if (b == 0.0) continue;
     const double a = B.L(p, p);
-    const double rho = planeNorm(a, b);
-    const double c = a / rho, s = b / rho;
+    const auto [c, s, rho] = planeRotation(a, b);
     rotate(B.L.row(p).head(p + 1), x.head(p + 1), c, s);
     rotateW(p, c, s);
   }
 }
+#pragma GCC diagnostic pop
 
 /// Folds all the dependent rows (ws.nrows, their entries 0..r-1 in ws.D) into
 /// L at once: for each column p, from the last, one Householder reflection from
@@ -514,10 +517,10 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     const double a = x[off + j - 1], b = x[off + j];
     double c = 1.0, s = 0.0;
     if (b != 0.0) {
-      const double rho = planeNorm(a, b);
-      c = a / rho;
-      s = b / rho;
-      x[off + j - 1] = rho;
+      const PlaneRotation g = planeRotation(a, b);
+      c = g.c;
+      s = g.s;
+      x[off + j - 1] = g.rho;
       x[off + j] = 0.0;
       rotate(ws.Y.col(c_own + j - 1), ws.Y.col(c_own + j), c, s);
     }
@@ -584,8 +587,8 @@ bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
   for (int j = m - 1; j > r; --j) {
     const double a = W(pos, j - 1), e = W(pos, j);
     if (e == 0.0) continue;
-    const double rho = planeNorm(a, e);
-    rotate(W.col(j - 1), W.col(j), a / rho, e / rho);
+    const PlaneRotation g = planeRotation(a, e);
+    rotate(W.col(j - 1), W.col(j), g.c, g.s);
   }
   // 2. Top-down over the L columns: W(pos, p) is moved into column p + 1; H's
   //    rows p and p + 1 mix (row p gains an entry in column p + 1).
@@ -594,8 +597,7 @@ bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
     B.L(p, p + 1) = 0.0;  // the strict upper part is not maintained
     const double e = W(pos, p), a = W(pos, p + 1);
     if (e == 0.0) continue;
-    const double rho = planeNorm(a, e);
-    const double c = a / rho, s = e / rho;
+    const auto [c, s, rho] = planeRotation(a, e);
     // col_p <- c col_p - s col_{p+1}; col_{p+1} <- s col_p + c col_{p+1}
     rotate(W.col(p), W.col(p + 1), c, -s);
     if (p + 1 < r) {
@@ -614,8 +616,7 @@ bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
   for (int p = 0; p < nl && p + 1 < r; ++p) {
     const double a = B.L(p, p), e = B.L(p, p + 1);
     if (e == 0.0) continue;
-    const double rho = planeNorm(a, e);
-    const double c = a / rho, s = e / rho;
+    const auto [c, s, rho] = planeRotation(a, e);
     rotate(B.L.col(p).segment(p, nl - p), B.L.col(p + 1).segment(p, nl - p), c, s);
     B.L(p, p + 1) = 0.0;  // exactly
     ws.y_permutation = false;

@@ -11,4 +11,13 @@ inline double planeNorm(double a, double b) {
   return rho > 1e-150 ? rho : std::hypot(a, b);
 }
 
+/// The plane rotation [c s; -s c] that takes (a, b) to (rho, 0): c = a / rho, s = b / rho.
+struct PlaneRotation {
+  double c, s, rho;
+};
+inline PlaneRotation planeRotation(double a, double b) {
+  const double rho = planeNorm(a, b);
+  return {a / rho, b / rho, rho};
+}
+
 }  // namespace hqp::detail

@@ -23,4 +23,20 @@ inline double quantile(std::vector<double> samples, double p) {
   return quantileSorted(samples, p);
 }
 
+/// The three figures the tools print of a latency series: median, p99 and max (NaN when empty).
+struct Summary {
+  double median = NAN, p99 = NAN, max = NAN;
+  std::size_t n = 0;
+};
+inline Summary summarize(std::vector<double> samples) {
+  Summary s;
+  s.n = samples.size();
+  if (samples.empty()) return s;
+  std::sort(samples.begin(), samples.end());
+  s.median = quantileSorted(samples, 0.5);
+  s.p99 = quantileSorted(samples, 0.99);
+  s.max = samples.back();
+  return s;
+}
+
 }  // namespace hqp::cli

@@ -26,6 +26,13 @@ struct StreamTiming {
   std::chrono::nanoseconds liveliness_lease{std::chrono::milliseconds(50)};  // 0 = infinite
 };
 
+// A deadline and a liveliness lease given in milliseconds (0: none / infinite), as the processes'
+// flags and configuration files hold them (checked finite and in range there).
+inline StreamTiming stream_timing_ms(double deadline_ms, double lease_ms) {
+  auto ns = [](double ms) { return std::chrono::nanoseconds(static_cast<long long>(ms * 1e6)); };
+  return StreamTiming{ns(deadline_ms), ns(lease_ms)};
+}
+
 // No deadline, infinite lease: for tools and loggers, compatible with every stream writer.
 inline constexpr StreamTiming kUntimed{std::chrono::nanoseconds(0), std::chrono::nanoseconds(0)};
 
