@@ -58,6 +58,7 @@ Status ActiveSearch::run() {
                   : implicit_certified_ ? WarmStart::CertifiedImplicit
                                         : WarmStart::CertifiedExplicit;
   if (first == stages) return Status::Optimal;
+  u_free_clear_ = !use_memory_;  // u = 0, unless the replay moved it
   std::vector<int>& per_stage = ws_.result.stage_iterations;  // zeroed by the solver
   auto stage = [&](int k) {
     const int before = ws_.iterations;
@@ -141,6 +142,7 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
   }
   if (accepted) {
     ws_.u = ws_.ustar;
+    u_free_clear_ = true;
   } else {
     for (int g : P.rows) ws_.rows[g].block = -1;
     P.rows.clear();  // the caller rebuilds the blocks
@@ -153,6 +155,7 @@ void ActiveSearch::prepareStage(int k, int pre, int last) {
   if (!opt_.level_warm_start && k > 0) {
     // "From scratch": forget the rows that earlier stages activated in higher
     // levels; this stage finds its own active set again.
+    u_free_clear_ = false;  // fewer rows: more free columns
     for (int kk = 0; kk < k; ++kk) {
       for (int g : ws_.blocks[preBlock(kk)].rows) ws_.rows[g].block = -1;
       ws_.blocks[preBlock(kk)].rows.clear();
@@ -182,7 +185,8 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
   // With continue_replayed, the replay left this stage's remembered active set
   // decomposed and its point feasible, only a multiplier sign failed: the
   // search goes on from there (its first iteration releases that row).
-  if (!continue_replayed) prepareStage(k, pre, last);
+  if (continue_replayed) u_free_clear_ = false;
+  else prepareStage(k, pre, last);
 
   const double dir_eps = 1e-13;
   // The own block's s = W_L^T (e - A u) of eq. 31 is carried from one
@@ -219,6 +223,7 @@ Status ActiveSearch::solveLevel(int k, bool continue_replayed) {
     }
     own_t_ready = false;
     ws_.u = ws_.ustar;
+    u_free_clear_ = true;
     bool flip = false;
     const int g = wrongSignMultiplier(own, last - (own >= 0 ? 1 : 0), flip);
     if (g < 0) {
@@ -289,7 +294,7 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
   }
   const int cz = blockEnd(ws_, last);
   const int nz = ws_.n - cz;
-  if (nz > 0) {
+  if (nz > 0 && !u_free_clear_) {
     auto z = ws_.yseg.head(nz);
     z.noalias() = ws_.Y.rightCols(nz).transpose() * ws_.ustar;
     ws_.ustar.noalias() -= ws_.Y.rightCols(nz) * z;
@@ -509,6 +514,7 @@ void ActiveSearch::deactivate(int g, int own) {
   Block& B = ws_.blocks[b];
   const int pos = static_cast<int>(std::find(B.rows.begin(), B.rows.end(), g) - B.rows.begin());
   r.block = -1;
+  u_free_clear_ = false;
   const auto t0 = Clock::now();
   const int rank_before = B.r;
   removeRow(ws_, b, pos, opt_.rank_threshold);

@@ -177,6 +177,12 @@ class ActiveSearch {
   bool minimumNormStageMovesNothing() const;
   /// ws.own_res holds the own block's residuals at ws.u (solveLevel, computeTarget).
   bool own_res_ready_ = false;
+  /// u has no component on the free columns Z (Z^T u = 0), so that computeTarget's
+  /// "free part set to zero" has nothing to remove (it costs two n x nz products). span(Z)
+  /// is the orthogonal complement of the active rows: activations only shrink it, and a step
+  /// towards a target without a free part keeps Z^T u = 0. True from u = 0 and after every
+  /// full step; false after a release (a freed column), a replay, or rows dropped.
+  bool u_free_clear_ = false;
 };
 
 }  // namespace hqp::detail
