@@ -407,6 +407,14 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
   // stale; level_lambda_valid stays 0, so the lexicographic rule computes the level afresh).
   Eigen::VectorXd* kept =
       own >= 0 && min_norm_stage_ && current_level_ == ws_.levels - 1 ? &ws_.level_lambda[current_level_] : nullptr;
+  // An own block without dependent rows (m == r, W square) is met exactly by the full step:
+  // A_own (u* - u) = W L L^-1 W^T (e - A_own u). Its slacks are 0, so is the gradient, so are
+  // every multiplier of this level (eq. 38-39): no row can have the wrong sign. (Not with
+  // damping, whose step stops short; nor where the last level's multipliers are kept.)
+  if (own >= 0 && !kept && !(opt_.damping > 0)) {
+    const Block& B = ws_.blocks[own];
+    if (!B.identity && B.m() == B.r) return -1;
+  }
   if (own >= 0) {
     // Own rows: the multiplier is the slack itself (eq. 38), lambda = w.
     const Block& B = ws_.blocks[own];
