@@ -13,6 +13,8 @@ foreach(test_source ${HQP_SOLVER_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
   target_link_libraries(${test_name} PRIVATE hqp_test_support GTest::gtest_main)
+  # Unit tests of the solver's internal kernels include them from solver/src.
+  target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
   target_compile_definitions(${test_name} PRIVATE
     HQP_TEST_DATA_DIR="${HQP_TEST_DATA_DIR}"
     HQP_SOLVE_EXE="$<TARGET_FILE_DIR:hqp_solver>/../bin/hqp-solve")

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 
 #include "decomposition.hpp"
+#include "small_triangular.hpp"
 #include "stopwatch.hpp"
 
 namespace hqp::detail {
@@ -288,7 +289,7 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
       llt.solveInPlace(rhs);
       s = rhs;
     } else {
-      B.L.topLeftCorner(r, r).triangularView<Eigen::Lower>().solveInPlace(s);
+      solveLowerInPlace(B.L, r, s);
     }
     ws_.ustar.noalias() += ws_.Y.middleCols(B.c0, r) * s;
   }
@@ -378,7 +379,7 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
     } else if (r > 0) {
       auto mu = ws_.yseg.head(r);
       mu.noalias() = ws_.Y.middleCols(B.c0, r).transpose() * ws_.g;
-      B.L.topLeftCorner(r, r).transpose().triangularView<Eigen::Upper>().solveInPlace(mu);
+      solveLowerTransposedInPlace(B.L, r, mu);
       lam.noalias() = B.W.topLeftCorner(m, r) * mu;
       ws_.subtractRows(B.rows, m, lam, ws_.g);
     } else {
