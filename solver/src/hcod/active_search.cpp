@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "column_dots.hpp"
 #include "decomposition.hpp"
 #include "small_triangular.hpp"
 #include "stopwatch.hpp"
@@ -270,7 +271,7 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
         ws_.rowProducts(B.rows, m, ws_.ustar, res);
         for (int i = 0; i < m; ++i) res[i] = ws_.rows[B.rows[i]].target() - res[i];
       }
-      s.noalias() = B.W.topLeftCorner(m, r).transpose() * res;
+      columnDots(B.W.topLeftCorner(m, r), res, s);
       if (carried) ws_.own_t.head(r) = s;
       if (own_t_ready && b == from) *own_t_ready = carried;
     }
@@ -297,7 +298,7 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
   const int nz = ws_.n - cz;
   if (nz > 0 && !u_free_clear_) {
     auto z = ws_.yseg.head(nz);
-    z.noalias() = ws_.Y.rightCols(nz).transpose() * ws_.ustar;
+    columnDots(ws_.Y.rightCols(nz), ws_.ustar, z);
     ws_.ustar.noalias() -= ws_.Y.rightCols(nz) * z;
   }
 }
@@ -351,8 +352,8 @@ void ActiveSearch::identityTarget(int b) {
   auto Z = ws_.Y.rightCols(B.r);
   auto yt = ws_.yseg.head(B.r);
   auto yc = ws_.sres.head(B.r);
-  yt.noalias() = Z.transpose() * ws_.identity_target[level];
-  yc.noalias() = Z.transpose() * ws_.ustar;
+  columnDots(Z, ws_.identity_target[level], yt);
+  columnDots(Z, ws_.ustar, yc);
   yt = (c * yt + mu2 * yc) / (c * c + mu2) - yc;
   ws_.ustar.noalias() += Z * yt;
 }
@@ -372,13 +373,13 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
       const double c = ws_.identity_coef[b / 2];
       auto Z = ws_.Y.rightCols(r);
       auto mu = ws_.yseg.head(r);
-      mu.noalias() = Z.transpose() * ws_.g;
+      columnDots(Z, ws_.g, mu);
       ws_.scratch_n.noalias() = Z * mu;
       ws_.g -= ws_.scratch_n;
       for (int i = 0; i < m; ++i) lam[i] = ws_.scratch_n[ws_.rows[B.rows[i]].bound_var] / c;
     } else if (r > 0) {
       auto mu = ws_.yseg.head(r);
-      mu.noalias() = ws_.Y.middleCols(B.c0, r).transpose() * ws_.g;
+      columnDots(ws_.Y.middleCols(B.c0, r), ws_.g, mu);
       solveLowerTransposedInPlace(B.L, r, mu);
       lam.noalias() = B.W.topLeftCorner(m, r) * mu;
       ws_.subtractRows(B.rows, m, lam, ws_.g);

@@ -1,6 +1,7 @@
 #include "decomposition.hpp"
 
 #include "block_reflector.hpp"
+#include "column_dots.hpp"
 #include "plane_rotation.hpp"
 
 #include <algorithm>
@@ -682,7 +683,7 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
     ws.rowProducts(B.rows, m, yf, x);
     double max_norm = 0.0;
     for (int i = 0; i < m; ++i) max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
-    xw.noalias() = B.W.topLeftCorner(m, m).transpose() * x;
+    columnDots(B.W.topLeftCorner(m, m), x, xw);
     const int mn = m - r;
     if (mn > 0 && addsRank(xw.tail(mn).norm(), max_norm, threshold)) {
       // A dependent row reaches into f: a reflection on the N rows (W's N

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "column_dots.hpp"
+
 namespace hqp::detail {
 
 namespace {
@@ -190,7 +192,7 @@ void Workspace::rowCoordinates(int gi, int c0, RowRef out) const {
     for (int c = 0; c < nf; ++c) out[c] = A(gi, var_of_col[c0 + c]);
     return;
   }
-  out.noalias() = A.row(gi) * Y.rightCols(nf);
+  columnDots(Y.rightCols(nf), A.row(gi).transpose(), out);
 }
 
 void Workspace::resetBasis() {

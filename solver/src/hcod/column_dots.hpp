@@ -1,0 +1,25 @@
+// A^T x for a column-major block A of few columns (Y_b^T g of the multipliers, eq. 39; Z^T u
+// and W^T (e - A u) of the targets, eq. 31): one contiguous dot per column up to
+// kColumnDotsUpTo columns. Eigen's transposed matrix-vector product, which handles such a
+// product as a row-major one, costs more there (36 rows on the AVX-512 machine: 2, 3, 6, 12
+// columns 34, 39, 50, 66 ns against 18, 22, 33, 53 ns by dots).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace hqp::detail {
+
+constexpr int kColumnDotsUpTo = 16;
+
+/// out[0, A.cols()) = A^T x.
+template <typename Block, typename Vector, typename Out>
+inline void columnDots(const Block& A, const Vector& x, Out&& out) {
+  const Eigen::Index r = A.cols();
+  if (r > kColumnDotsUpTo) {
+    out.noalias() = A.transpose() * x;
+    return;
+  }
+  for (Eigen::Index i = 0; i < r; ++i) out[i] = A.col(i).dot(x);
+}
+
+}  // namespace hqp::detail
