@@ -14,6 +14,7 @@
 namespace {
 
 using hqp::detail::columnDots;
+using hqp::detail::kColumnDotsRowsUpTo;
 using hqp::detail::kColumnDotsUpTo;
 using hqp::detail::kSmallTriangular;
 using hqp::detail::solveLowerInPlace;
@@ -71,6 +72,22 @@ TEST(ColumnDots, MatchSumsWrittenOutOnBlocksOfEveryWidth) {
         EXPECT_NEAR(out[c], expect, 1e-12 * (1.0 + std::abs(expect))) << "column " << c0 + c << ", r = " << r;
       }
       for (int c = r; c < n; ++c) EXPECT_EQ(out[c], -7.0) << "entry beyond r written, r = " << r;
+    }
+  }
+  // Long columns take Eigen's product.
+  {
+    const int m = kColumnDotsRowsUpTo + 8;
+    Eigen::MatrixXd B(m, 5);
+    Eigen::VectorXd v(m);
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < m; ++i) B(i, j) = normal(rng);
+    for (int i = 0; i < m; ++i) v[i] = normal(rng);
+    Eigen::VectorXd out(5);
+    columnDots(B, v, out);
+    for (int c = 0; c < 5; ++c) {
+      double expect = 0.0;
+      for (int i = 0; i < m; ++i) expect += B(i, c) * v[i];
+      EXPECT_NEAR(out[c], expect, 1e-12 * (1.0 + std::abs(expect))) << "long column " << c;
     }
   }
   // A block of rows too (W^T (e - A u) over a block's m rows), both paths.

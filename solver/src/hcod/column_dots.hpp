@@ -1,8 +1,10 @@
-// A^T x for a column-major block A of few columns (Y_b^T g of the multipliers, eq. 39; Z^T u
-// and W^T (e - A u) of the targets, eq. 31): one contiguous dot per column up to
-// kColumnDotsUpTo columns. Eigen's transposed matrix-vector product, which handles such a
-// product as a row-major one, costs more there (36 rows on the AVX-512 machine: 2, 3, 6, 12
-// columns 34, 39, 50, 66 ns against 18, 22, 33, 53 ns by dots).
+// A^T x for a column-major block A of few short columns (Y_b^T g of the multipliers, eq. 39;
+// Z^T u and W^T (e - A u) of the targets, eq. 31): one contiguous dot per column up to
+// kColumnDotsUpTo columns of at most kColumnDotsRowsUpTo rows. Eigen's transposed
+// matrix-vector product, which handles such a product as a row-major one, costs more there
+// (36 rows on the AVX-512 machine: 2, 3, 6, 12 columns 34, 39, 50, 66 ns against 18, 22, 33,
+// 53 ns by dots); with longer columns it is the faster (200 rows, 16 columns: 116 against
+// 160 ns).
 #pragma once
 
 #include <Eigen/Core>
@@ -10,12 +12,13 @@
 namespace hqp::detail {
 
 constexpr int kColumnDotsUpTo = 16;
+constexpr int kColumnDotsRowsUpTo = 64;
 
 /// out[0, A.cols()) = A^T x.
 template <typename Block, typename Vector, typename Out>
 inline void columnDots(const Block& A, const Vector& x, Out&& out) {
   const Eigen::Index r = A.cols();
-  if (r > kColumnDotsUpTo) {
+  if (r > kColumnDotsUpTo || A.rows() > kColumnDotsRowsUpTo) {
     out.noalias() = A.transpose() * x;
     return;
   }
