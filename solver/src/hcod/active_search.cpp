@@ -544,8 +544,13 @@ void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {
     return;
   }
   lambda.setZero();
-  ws_.g.setZero();
   const Block& B = ws_.blocks[ownBlock(k)];
+  // An own block without dependent rows was met exactly by its stage's full step, and later
+  // stages move only along columns its rows do not see: w_k = 0, hence every multiplier of the
+  // level is 0 (as in wrongSignMultiplier). The lexicographic rule asks for such levels (CoM,
+  // feet) at every multiplier test of the stages below them.
+  if (!B.identity && B.m() == B.r && !(opt_.damping > 0)) return;
+  ws_.g.setZero();
   const int m = B.m();
   auto w = ws_.res.head(m);  // scratch: the callers are done with computeTarget's residuals
   ws_.rowProducts(B.rows, m, ws_.u, w);
