@@ -84,6 +84,7 @@ void checkKeys(const json& obj, std::initializer_list<const char*> keys, const s
 SolverOptions optionsFor(SolverOptions base, SolverMode m) {
   base.level_warm_start = m != SolverMode::kScratch;
   base.time_warm_start = m == SolverMode::kWarm;
+  base.time_breakdown = true;  // the records' decomposition / active search / warm start columns
   return base;
 }
 

@@ -79,6 +79,9 @@ Options:
   --steps N        steps of the built-in trajectories (default 300)
   --multipliers    HCOD with compute_multipliers = true (default false, as in the control loop)
   --no-multipliers HCOD with compute_multipliers = false (the default)
+  --time-breakdown HCOD with time_breakdown = true: the JSON rows' decomposition, warm start and
+                   active search medians (Result::timings' split; the clock is then read around
+                   every update, which the timed solves include). Off (the default), they read 0
   --keep-going     time even after a MISMATCH (exit status is still 1)
   --skip-verify    no verification pass (for profiling the timed loop only; prints UNVERIFIED)
   --stages         after the table, the HCOD rows' mean iterations per stage (each level's,
@@ -96,6 +99,7 @@ struct Config {
   bool builtin = true;
   int steps = 300;
   bool multipliers = false;  // the control loop does not need them; --multipliers turns them on
+  bool time_breakdown = false;
   bool keep_going = false;
   bool verify = true;
   bool json = false;
@@ -138,6 +142,7 @@ bool isHcod(Kind k) { return k == Kind::HcodCold || k == Kind::HcodL2L || k == K
 std::unique_ptr<hqp::HlspSolver> makeSolver(Kind kind, const Config& cfg) {
   hqp::SolverOptions o;
   o.compute_multipliers = cfg.multipliers;
+  o.time_breakdown = cfg.time_breakdown;
   switch (kind) {
     case Kind::HcodCold:
     case Kind::HcodL2L:
@@ -592,6 +597,7 @@ int main(int argc, char** argv) {
       else if (a == "--steps") cfg.steps = wholeInt(value());
       else if (a == "--no-multipliers") cfg.multipliers = false;
       else if (a == "--multipliers") cfg.multipliers = true;
+      else if (a == "--time-breakdown") cfg.time_breakdown = true;
       else if (a == "--keep-going") cfg.keep_going = true;
       else if (a == "--skip-verify") cfg.verify = false;
       else if (a == "--json") cfg.json = true;
@@ -655,13 +661,13 @@ int main(int argc, char** argv) {
   }
 
   FILE* info = cfg.json ? stderr : stdout;
-  std::fprintf(info, "hqp-bench: pinned to CPU %d (%s), %s%s\n", cfg.cpu, cpuModel().c_str(),
+  std::fprintf(info, "hqp-bench: pinned to CPU %d (%s), %s%s%s\n", cfg.cpu, cpuModel().c_str(),
 #ifdef NDEBUG
                "NDEBUG",
 #else
                "ASSERTIONS ON (not a release build)",
 #endif
-               cfg.multipliers ? "" : ", compute_multipliers=false");
+               cfg.multipliers ? "" : ", compute_multipliers=false", cfg.time_breakdown ? ", time_breakdown=true" : "");
 
   // Verification before any timing.
   std::vector<CaseFacts> facts;

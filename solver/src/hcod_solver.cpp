@@ -296,7 +296,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
   res.timings.total_us = total_us;
   res.timings.decomposition_us = ws_->t_decomposition;
   res.timings.warm_start_us = ws_->t_warm;
-  res.timings.active_search_us = total_us - ws_->t_decomposition - ws_->t_warm;
+  res.timings.active_search_us = options_.time_breakdown ? total_us - ws_->t_decomposition - ws_->t_warm : 0.0;
   return res;
 }
 

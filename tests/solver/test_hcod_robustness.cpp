@@ -269,6 +269,42 @@ TEST(HcodRobustness, IterationCapGivesMaxIterationsQuickly) {
   }
 }
 
+TEST(HcodRobustness, TimeSplitIsMeasuredOnlyWhenAskedFor) {
+  // SolverOptions::time_breakdown: the split of Result::timings (it reads the clock around every
+  // update of the decomposition). Off, only the total; on, a split that adds up to it.
+  RandomHlspOptions o;
+  o.n = 30;
+  o.bounds_level_vars = 30;
+  o.levels = {{15, 15, 0, 1.0}, {6, 6, 0, 0.0}, {12, 8, 4, 0.5}, {30, 30, 0, 0.0}};
+  o.activity = 0.9;
+  const Problem p = randomHlsp(o, std::uint32_t{17});
+  for (bool warm : {false, true}) {
+    SCOPED_TRACE(warm ? "time warm start" : "cold");
+    SolverOptions plain;
+    plain.time_warm_start = warm;
+    SolverOptions split = plain;
+    split.time_breakdown = true;
+    HcodSolver without(plain), with(split);
+    for (int repeat = 0; repeat < 2; ++repeat) {  // the second solve replays (warm)
+      const Result& a = without.solve(p);
+      ASSERT_EQ(a.status, Status::Optimal);
+      EXPECT_GT(a.timings.total_us, 0.0);
+      EXPECT_EQ(a.timings.decomposition_us, 0.0);
+      EXPECT_EQ(a.timings.warm_start_us, 0.0);
+      EXPECT_EQ(a.timings.active_search_us, 0.0);
+      const Eigen::VectorXd u = a.u;
+      const Result& b = with.solve(p);
+      ASSERT_EQ(b.status, Status::Optimal);
+      EXPECT_EQ(b.u, u) << "the split must not change the solve";
+      EXPECT_GT(b.timings.decomposition_us, 0.0);
+      if (warm && repeat == 1) EXPECT_GT(b.timings.warm_start_us, 0.0);
+      EXPECT_GE(b.timings.active_search_us, 0.0);
+      EXPECT_NEAR(b.timings.decomposition_us + b.timings.warm_start_us + b.timings.active_search_us,
+                  b.timings.total_us, 1e-9 * (1.0 + b.timings.total_us));
+    }
+  }
+}
+
 TEST(HcodRobustness, DefaultCapNeverReachedOnHardProblems) {
   // Strongly degenerate, conflicting problems: the default cap is never hit and
   // no solve takes long.

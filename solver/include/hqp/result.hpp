@@ -26,7 +26,8 @@ struct ActiveRow {
   BoundSide side = BoundSide::Equality;
 };
 
-/// Time split of one solve, in microseconds.
+/// Time split of one solve, in microseconds. The split (every field but total_us) is measured
+/// only with SolverOptions::time_breakdown (it reads the clock around every update); else 0.
 struct SolveTimings {
   double total_us = 0;
   double decomposition_us = 0;  ///< building/updating factorizations

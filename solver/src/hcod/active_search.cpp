@@ -13,7 +13,7 @@
 namespace hqp::detail {
 
 ActiveSearch::ActiveSearch(Workspace& ws, const SolverOptions& options, bool use_memory)
-    : ws_(ws), opt_(options), use_memory_(use_memory) {
+    : ws_(ws), opt_(options), split_{options.time_breakdown}, use_memory_(use_memory) {
   const int total = ws.level_offset[ws.levels];
   max_iterations_ = options.max_iterations > 0 ? options.max_iterations : 10 * (total + ws.n) + 100;
   for (const RowInfo& r : ws.rows) has_inequalities_ = has_inequalities_ || !r.equality;
@@ -108,11 +108,11 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
   Block& P = ws_.blocks[pre];
   const int own = last == pre ? -1 : last;
   const int kmax = std::min(k, ws_.levels - 1);
-  const auto t0 = Clock::now();
+  const auto t0 = split_.start();
   loadRemembered(pre, k - 1);  // stops at the block's preallocated size
   if (P.m() > 0) buildBlock(ws_, pre, pre == 0 ? 0 : blockEnd(ws_, pre - 1), opt_.rank_threshold, /*drop_dependent=*/true);
   if (P.m() == 0) {
-    ws_.t_warm += usSince(t0);
+    split_.add(ws_.t_warm, t0);
     return false;
   }
   if (own >= 0) buildBlock(ws_, own, blockEnd(ws_, pre), opt_.rank_threshold);
@@ -149,7 +149,7 @@ bool ActiveSearch::tryHardGuess(int k, int pre, int last) {
     for (int g : P.rows) ws_.rows[g].block = -1;
     P.rows.clear();  // the caller rebuilds the blocks
   }
-  ws_.t_warm += usSince(t0);
+  split_.add(ws_.t_warm, t0);
   return accepted;
 }
 
@@ -162,17 +162,17 @@ void ActiveSearch::prepareStage(int k, int pre, int last) {
       for (int g : ws_.blocks[preBlock(kk)].rows) ws_.rows[g].block = -1;
       ws_.blocks[preBlock(kk)].rows.clear();
     }
-    const auto t0 = Clock::now();
+    const auto t0 = split_.start();
     rebuildBlocks(ws_, 0, 2 * k - 1, opt_.rank_threshold);
-    ws_.t_decomposition += usSince(t0);
+    split_.add(ws_.t_decomposition, t0);
   }
   if (k < ws_.levels) initialOwnRows(k);
   // With a time warm start the guessed hard rows are placed first, so that
   // the own block is factorised once.
   if (!(use_memory_ && !ws_.memory[pre].empty() && tryHardGuess(k, pre, last))) {
-    const auto t0 = Clock::now();
+    const auto t0 = split_.start();
     rebuildBlocks(ws_, pre, last, opt_.rank_threshold);
-    ws_.t_decomposition += usSince(t0);
+    split_.add(ws_.t_decomposition, t0);
   }
 }
 
@@ -494,7 +494,7 @@ bool ActiveSearch::levelNeedsRow(int lv, int g, double share) const {
 bool ActiveSearch::activate(int g, signed char side, int k, int pre, int own, bool own_t_ready) {
   RowInfo& r = ws_.rows[g];
   r.side = side;
-  const auto t0 = Clock::now();
+  const auto t0 = split_.start();
   bool own_t_kept = false;
   if (own >= 0 && r.level == k) {
     r.block = own;
@@ -514,7 +514,7 @@ bool ActiveSearch::activate(int g, signed char side, int k, int pre, int own, bo
       rebuildBlocks(ws_, pre, own >= 0 ? own : pre, opt_.rank_threshold);
     }
   }
-  ws_.t_decomposition += usSince(t0);
+  split_.add(ws_.t_decomposition, t0);
   return own_t_kept;
 }
 
@@ -525,7 +525,7 @@ void ActiveSearch::deactivate(int g, int own) {
   const int pos = static_cast<int>(std::find(B.rows.begin(), B.rows.end(), g) - B.rows.begin());
   r.block = -1;
   u_free_clear_ = false;
-  const auto t0 = Clock::now();
+  const auto t0 = split_.start();
   const int rank_before = B.r;
   removeRow(ws_, b, pos, opt_.rank_threshold);
   const int last = own >= 0 ? own : static_cast<int>(ws_.blocks.size()) - 1;
@@ -535,7 +535,7 @@ void ActiveSearch::deactivate(int g, int own) {
     if (B.r == rank_before - 1) passFreedColumn(ws_, b, last, opt_.rank_threshold);
     else rebuildBlocks(ws_, b + 1, last, opt_.rank_threshold);
   }
-  ws_.t_decomposition += usSince(t0);
+  split_.add(ws_.t_decomposition, t0);
 }
 
 void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {

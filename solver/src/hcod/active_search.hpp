@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "hqp/options.hpp"
+#include "stopwatch.hpp"
 #include "workspace.hpp"
 
 namespace hqp::detail {
@@ -150,6 +151,7 @@ class ActiveSearch {
 
   Workspace& ws_;
   const SolverOptions& opt_;
+  SplitTimer split_;  ///< ws.t_decomposition and ws.t_warm, with SolverOptions::time_breakdown
   bool use_memory_;
   int max_iterations_;
   bool bland_ = false;

@@ -60,7 +60,7 @@ void ActiveSearch::clearBlocksFrom(int first) {
 }
 
 int ActiveSearch::replayRemembered() {
-  const auto t0 = Clock::now();
+  const auto t0 = split_.start();
   const int p = ws_.levels;
   const int stages = this->stages();
   // Own blocks: the level's equalities (always active) and its remembered
@@ -79,18 +79,18 @@ int ActiveSearch::replayRemembered() {
     loaded = loaded && loadRemembered(ownBlock(k), k);
   }
   loaded = loaded && loadRemembered(preBlock(p), p - 1);
-  ws_.t_decomposition += usSince(t0);
+  split_.add(ws_.t_decomposition, t0);
   // Most steps are certified without forming Y (implicit_replay.cpp).
   if (loaded && opt_.damping == 0.0 && replayImplicitBasis()) return stages;
-  const auto t_explicit = Clock::now();
+  const auto t_explicit = split_.start();
   ws_.resetBasis();
   if (loaded) rebuildBlocks(ws_, 0, preBlock(p), opt_.rank_threshold);
-  ws_.t_decomposition += usSince(t_explicit);
+  split_.add(ws_.t_decomposition, t_explicit);
 
-  const auto t1 = Clock::now();
+  const auto t1 = split_.start();
   if (!loaded) {
     clearBlocksFrom(0);
-    ws_.t_warm += usSince(t1);
+    split_.add(ws_.t_warm, t1);
     return 0;
   }
   // The stages are replayed in order (eq. 31, block by block). Stage k is
@@ -114,7 +114,7 @@ int ActiveSearch::replayRemembered() {
   }
   ++ws_.iterations;
   if (certified == stages && firstInfeasibleLevel(p) == p) {
-    ws_.t_warm += usSince(t1);
+    split_.add(ws_.t_warm, t1);
     return stages;
   }
   // Stage k's multipliers failed, stages before it passed: when its point
@@ -129,7 +129,7 @@ int ActiveSearch::replayRemembered() {
       clearBlocksFrom(k == p ? preBlock(p) + 1 : ownBlock(k) + 1);
       for (int kk = k; kk < p; ++kk) ws_.level_lambda_valid[kk] = 0;
       continue_replayed_ = true;
-      ws_.t_warm += usSince(t1);
+      split_.add(ws_.t_warm, t1);
       return k;
     }
   }
@@ -151,7 +151,7 @@ int ActiveSearch::replayRemembered() {
   ws_.u = ws_.d;
   clearBlocksFrom(preBlock(resume));
   for (int k = resume; k < p; ++k) ws_.level_lambda_valid[k] = 0;
-  ws_.t_warm += usSince(t1);
+  split_.add(ws_.t_warm, t1);
   return resume;
 }
 

@@ -97,7 +97,7 @@ bool ActiveSearch::replayImplicitBasis() {
   // the conflict.
   bool conflict_known = false;
   for (;;) {
-    const auto t0 = Clock::now();
+    const auto t0 = split_.start();
     // A set with a conflict (a row that adds no rank) is factorised again in
     // priority order, its N rows kept (implicit_replay_hierarchical.cpp).
     bool target_done = false;
@@ -107,9 +107,9 @@ bool ActiveSearch::replayImplicitBasis() {
     if (hierarchical) slots = factorHierarchical(identity_block);
     if (slots >= 0 && hierarchical) solveHierarchical(identity_block);
     else if (slots >= 0) solveImplicit(slots, identity_block, target_done);
-    ws_.t_decomposition += usSince(t0);
+    split_.add(ws_.t_decomposition, t0);
     if (slots < 0) break;  // a hard row that adds no rank: left to the explicit HCOD
-    const auto t1 = Clock::now();
+    const auto t1 = split_.start();
     ++ws_.iterations;
     int release = -1;
     const bool signs = hierarchical ? certifyHierarchical(identity_block, release)
@@ -122,7 +122,7 @@ bool ActiveSearch::replayImplicitBasis() {
       if (!guess[i].added) released_rows[num_released++] = guess[i].row;
     int violated = 0;
     const int add = firstCrossedRow(p, violated, released_rows, num_released);
-    ws_.t_warm += usSince(t1);
+    split_.add(ws_.t_warm, t1);
     if (signs && add < 0) {
       implicit_certified_ = true;
       return true;
