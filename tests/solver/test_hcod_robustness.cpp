@@ -220,15 +220,19 @@ TEST(HcodRobustness, InvalidInputAmidAWarmTrajectory) {
 
 // ------------------------------------------------------------ iteration cap
 
-TEST(HcodRobustness, IterationCapGivesMaxIterationsQuickly) {
-  // A problem needing many active-set iterations: bounds on every variable
-  // that the tasks push against, collision-like inequalities.
+/// A problem needing many active-set iterations: bounds on every variable that the tasks push
+/// against, collision-like inequalities.
+Problem manyIterationsProblem() {
   RandomHlspOptions o;
   o.n = 30;
   o.bounds_level_vars = 30;
   o.levels = {{15, 15, 0, 1.0}, {6, 6, 0, 0.0}, {12, 8, 4, 0.5}, {30, 30, 0, 0.0}};
   o.activity = 0.9;
-  const Problem p = randomHlsp(o, std::uint32_t{17});
+  return randomHlsp(o, std::uint32_t{17});
+}
+
+TEST(HcodRobustness, IterationCapGivesMaxIterationsQuickly) {
+  const Problem p = manyIterationsProblem();
   HcodSolver full;
   const Result reference = full.solve(p);
   ASSERT_EQ(reference.status, Status::Optimal);
@@ -272,12 +276,7 @@ TEST(HcodRobustness, IterationCapGivesMaxIterationsQuickly) {
 TEST(HcodRobustness, TimeSplitIsMeasuredOnlyWhenAskedFor) {
   // SolverOptions::time_breakdown: the split of Result::timings (it reads the clock around every
   // update of the decomposition). Off, only the total; on, a split that adds up to it.
-  RandomHlspOptions o;
-  o.n = 30;
-  o.bounds_level_vars = 30;
-  o.levels = {{15, 15, 0, 1.0}, {6, 6, 0, 0.0}, {12, 8, 4, 0.5}, {30, 30, 0, 0.0}};
-  o.activity = 0.9;
-  const Problem p = randomHlsp(o, std::uint32_t{17});
+  const Problem p = manyIterationsProblem();
   for (bool warm : {false, true}) {
     SCOPED_TRACE(warm ? "time warm start" : "cold");
     SolverOptions plain;
