@@ -296,7 +296,9 @@ TEST(HcodRobustness, TimeSplitIsMeasuredOnlyWhenAskedFor) {
       ASSERT_EQ(b.status, Status::Optimal);
       EXPECT_EQ(b.u, u) << "the split must not change the solve";
       EXPECT_GT(b.timings.decomposition_us, 0.0);
-      if (warm && repeat == 1) EXPECT_GT(b.timings.warm_start_us, 0.0);
+      if (warm && repeat == 1) {
+        EXPECT_GT(b.timings.warm_start_us, 0.0);
+      }
       EXPECT_GE(b.timings.active_search_us, 0.0);
       EXPECT_NEAR(b.timings.decomposition_us + b.timings.warm_start_us + b.timings.active_search_us,
                   b.timings.total_us, 1e-9 * (1.0 + b.timings.total_us));
