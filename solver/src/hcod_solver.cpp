@@ -1,6 +1,5 @@
 #include "hqp/hcod_solver.hpp"
 
-#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -9,6 +8,7 @@
 
 #include "hcod/active_search.hpp"
 #include "hcod/equality_fast_path.hpp"
+#include "hcod/stopwatch.hpp"
 #include "hcod/workspace.hpp"
 
 namespace hqp {
@@ -16,8 +16,6 @@ namespace hqp {
 class HcodWorkspace : public detail::Workspace {};
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 /// A level c I u = t over every variable (rows in any order) is recognised so
 /// that its trivial decomposition is not computed (see Block::identity).
@@ -212,7 +210,7 @@ void HcodSolver::reset() {
 }
 
 const Result& HcodSolver::solve(const Problem& problem) {
-  const auto t_start = Clock::now();
+  const auto t_start = detail::Clock::now();
   Result& res = ws_->result;
   res.message.clear();
   auto refuse = [&](const ValidationError& error) -> const Result& {
@@ -292,7 +290,7 @@ const Result& HcodSolver::solve(const Problem& problem) {
   if (equality_fast) detail::equalitySlacks(*ws_, res.w);
   else workspaceSlacks(*ws_, res.u, res.w);
   fillActiveSets(*ws_, res);
-  const double total_us = std::chrono::duration<double, std::micro>(Clock::now() - t_start).count();
+  const double total_us = detail::usSince(t_start);
   res.timings.total_us = total_us;
   res.timings.decomposition_us = ws_->t_decomposition;
   res.timings.warm_start_us = ws_->t_warm;

@@ -52,6 +52,13 @@ TEST(SmallTriangular, SolvesMatchAnLuSolveOfTheTriangle) {
   }
 }
 
+/// Column c of A (its first `rows` entries) times x, summed in a plain loop.
+double sumWrittenOut(const Eigen::MatrixXd& A, int c, const Eigen::VectorXd& x, int rows) {
+  double sum = 0.0;
+  for (int i = 0; i < rows; ++i) sum += A(i, c) * x[i];
+  return sum;
+}
+
 TEST(ColumnDots, MatchSumsWrittenOutOnBlocksOfEveryWidth) {
   std::mt19937 rng(12);
   std::normal_distribution<double> normal;
@@ -67,8 +74,7 @@ TEST(ColumnDots, MatchSumsWrittenOutOnBlocksOfEveryWidth) {
       auto head = out.head(r);
       columnDots(Y.middleCols(c0, r), x, head);
       for (int c = 0; c < r; ++c) {
-        double expect = 0.0;
-        for (int i = 0; i < n; ++i) expect += Y(i, c0 + c) * x[i];
+        const double expect = sumWrittenOut(Y, c0 + c, x, n);
         EXPECT_NEAR(out[c], expect, 1e-12 * (1.0 + std::abs(expect))) << "column " << c0 + c << ", r = " << r;
       }
       for (int c = r; c < n; ++c) EXPECT_EQ(out[c], -7.0) << "entry beyond r written, r = " << r;
@@ -85,8 +91,7 @@ TEST(ColumnDots, MatchSumsWrittenOutOnBlocksOfEveryWidth) {
     Eigen::VectorXd out(5);
     columnDots(B, v, out);
     for (int c = 0; c < 5; ++c) {
-      double expect = 0.0;
-      for (int i = 0; i < m; ++i) expect += B(i, c) * v[i];
+      const double expect = sumWrittenOut(B, c, v, m);
       EXPECT_NEAR(out[c], expect, 1e-12 * (1.0 + std::abs(expect))) << "long column " << c;
     }
   }
@@ -96,8 +101,7 @@ TEST(ColumnDots, MatchSumsWrittenOutOnBlocksOfEveryWidth) {
     Eigen::VectorXd out(r);
     columnDots(Y.topLeftCorner(m, r), x.head(m), out);
     for (int c = 0; c < r; ++c) {
-      double expect = 0.0;
-      for (int i = 0; i < m; ++i) expect += Y(i, c) * x[i];
+      const double expect = sumWrittenOut(Y, c, x, m);
       EXPECT_NEAR(out[c], expect, 1e-12 * (1.0 + std::abs(expect))) << "m x r block, r = " << r;
     }
   }

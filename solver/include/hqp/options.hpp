@@ -31,7 +31,7 @@ struct SolverOptions {
   /// active set and optimum when the problem layout is compatible.
   bool time_warm_start = true;
   /// Fill Result::timings' split (decomposition, warm start, active search), for profiling.
-  /// It reads the clock around every update of the decomposition: about 60 reads per cold
+  /// It reads the clock around every update of the decomposition: 76 reads per cold
   /// solve of hqp-bench's collision case, 2.4 of its 57 us. Off: only total_us is measured
   /// and the split reads 0.
   bool time_breakdown = false;

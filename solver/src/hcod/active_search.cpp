@@ -409,14 +409,9 @@ int ActiveSearch::wrongSignMultiplier(int own, int last_hard_block, bool& flip, 
   // stale; level_lambda_valid stays 0, so the lexicographic rule computes the level afresh).
   Eigen::VectorXd* kept =
       own >= 0 && min_norm_stage_ && current_level_ == ws_.levels - 1 ? &ws_.level_lambda[current_level_] : nullptr;
-  // An own block without dependent rows (m == r, W square) is met exactly by the full step:
-  // A_own (u* - u) = W L L^-1 W^T (e - A_own u). Its slacks are 0, so is the gradient, so are
-  // every multiplier of this level (eq. 38-39): no row can have the wrong sign. (Not with
-  // damping, whose step stops short; nor where the last level's multipliers are kept.)
-  if (own >= 0 && !kept && !(opt_.damping > 0)) {
-    const Block& B = ws_.blocks[own];
-    if (!B.identity && B.m() == B.r) return -1;
-  }
+  // A level met exactly has no multiplier, so no row with the wrong sign (not where the last
+  // level's multipliers are kept: they are written below).
+  if (own >= 0 && !kept && metExactly(ws_.blocks[own])) return -1;
   if (own >= 0) {
     // Own rows: the multiplier is the slack itself (eq. 38), lambda = w.
     const Block& B = ws_.blocks[own];
@@ -545,11 +540,10 @@ void ActiveSearch::levelMultipliers(int k, Eigen::Ref<Eigen::VectorXd> lambda) {
   }
   lambda.setZero();
   const Block& B = ws_.blocks[ownBlock(k)];
-  // An own block without dependent rows was met exactly by its stage's full step, and later
-  // stages move only along columns its rows do not see: w_k = 0, hence every multiplier of the
-  // level is 0 (as in wrongSignMultiplier). The lexicographic rule asks for such levels (CoM,
-  // feet) at every multiplier test of the stages below them.
-  if (!B.identity && B.m() == B.r && !(opt_.damping > 0)) return;
+  // Later stages move only along columns a level's rows do not see, so a level met exactly at
+  // its stage stays so: the lexicographic rule asks for such levels (CoM, feet) at every
+  // multiplier test of the stages below them, and they have no multiplier.
+  if (metExactly(B)) return;
   ws_.g.setZero();
   const int m = B.m();
   auto w = ws_.res.head(m);  // scratch: the callers are done with computeTarget's residuals

@@ -120,6 +120,11 @@ class ActiveSearch {
   /// replay found its point 2e-8 beyond the bound and searched again
   /// (9 iterations; 18 % of the cycles of a 30 s run).
   bool levelNeedsRow(int lv, int g, double share) const;
+  /// An own block without dependent rows (m == r, W square) is met exactly by its stage's full
+  /// step, A_own (u* - u) = W L L^-1 W^T (e - A_own u): the level's slacks, its gradient and
+  /// every multiplier of it (eq. 38-39) are 0. Not with damping, whose step stops short, nor
+  /// for a scaled-identity block (its dependent rows are not stored).
+  bool metExactly(const Block& own) const { return !own.identity && own.m() == own.r && !(opt_.damping > 0); }
   static constexpr double kCertifyNeedShare = 1e-4;
   /// Returns whether ws.own_t is still own's W_L^T (e - A u) (own_t_ready on
   /// entry and own's W only rotated, along with it).
