@@ -271,7 +271,8 @@ void ActiveSearch::computeTarget(int from, int last, bool* own_t_ready) {
         ws_.rowProducts(B.rows, m, ws_.ustar, res);
         for (int i = 0; i < m; ++i) res[i] = ws_.rows[B.rows[i]].target() - res[i];
       }
-      columnDots(B.W.topLeftCorner(m, r), res, s);
+      if (B.w_identity) s = res.head(r);
+      else columnDots(B.W.topLeftCorner(m, r), res, s);
       if (carried) ws_.own_t.head(r) = s;
       if (own_t_ready && b == from) *own_t_ready = carried;
     }
@@ -381,7 +382,12 @@ void ActiveSearch::backSubstitute(int last, Visit&& visit) {
       auto mu = ws_.yseg.head(r);
       columnDots(ws_.Y.middleCols(B.c0, r), ws_.g, mu);
       solveLowerTransposedInPlace(B.L, r, mu);
-      lam.noalias() = B.W.topLeftCorner(m, r) * mu;
+      if (B.w_identity) {
+        lam.head(r) = mu;
+        lam.tail(m - r).setZero();
+      } else {
+        lam.noalias() = B.W.topLeftCorner(m, r) * mu;
+      }
       ws_.subtractRows(B.rows, m, lam, ws_.g);
     } else {
       lam.setZero();

@@ -49,6 +49,7 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m, double* t = nullptr) 
   double* L = B.L.data();
   const Eigen::Index ld = B.L.outerStride();
   double* xd = x.data();
+  B.w_identity = false;
   auto rotateW = [&](int p, double c, double s) {
     rotate(B.W.col(p).head(m), B.W.col(wcol).head(m), c, s);
     if (t) {
@@ -123,6 +124,7 @@ void foldDependentRow(Block& B, RowRef x, int wcol, int m, double* t = nullptr) 
 /// the left on [L row p; the dependent rows] zeroes their entries in column p.
 /// Same result as foldDependentRow row by row, but on contiguous columns.
 void foldDependentRows(Workspace& ws, Block& B, int m) {
+  B.w_identity = false;
   const int r = B.r;
   const int nn = static_cast<int>(ws.nrows.size());
   auto X = ws.hX.topLeftCorner(nn + 1, r);  // row 0: the L row being reduced
@@ -247,6 +249,7 @@ bool factorizeByLeftQr(Workspace& ws, Block& B, int m, int nf, double threshold,
   // scale-200's 200-row level (nf = 173; timers in a copy of the solver).
   auto W = B.W.topLeftCorner(m, m);
   W.setIdentity();
+  B.w_identity = false;  // Q below
   for (int j0 = ((nf - 1) / kLeftQrPanel) * kLeftQrPanel; j0 >= 0; j0 -= kLeftQrPanel) {
     const int k = std::min(nf, j0 + kLeftQrPanel) - j0;
     const int mm = m - j0;
@@ -346,6 +349,7 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
     for (int p = 0; p < r; ++p) B.rows[p] = B.rows[ws.lrow_of[p]];
     B.rows.resize(r);
     B.W.topLeftCorner(r, r).setIdentity();
+    B.w_identity = true;
     return;
   }
   auto W = B.W.topLeftCorner(m, m);
@@ -353,6 +357,7 @@ void factorize(Workspace& ws, Block& B, int m, int nf, double threshold, bool dr
   for (int p = 0; p < r; ++p) W(ws.lrow_of[p], p) = 1.0;
   const int nn = static_cast<int>(ws.nrows.size());
   for (int q = 0; q < nn; ++q) W(ws.nrows[q], r + q) = 1.0;
+  B.w_identity = nn == 0;  // every row an L row, in order (lrow_of[p] = p); else folded below
   if (nn < 3 || r == 0) {
     for (int q = 0; q < nn; ++q) foldDependentRow(B, D.row(ws.nrows[q]).head(r), r + q, m);
     return;
@@ -385,6 +390,7 @@ bool buildBoundBlockBySwaps(Workspace& ws, Block& B, int c0) {
   }
   B.r = m;
   B.W.topLeftCorner(m, m).setIdentity();
+  B.w_identity = true;
   return true;
 }
 
@@ -394,6 +400,7 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold, bool drop_depend
   Block& B = ws.blocks[b];
   B.c0 = c0;
   B.r = 0;
+  B.w_identity = true;  // W of no row; each path below sets it for its W
   const bool own = (b % 2 == 1) && b < 2 * ws.levels;
   B.identity = own && ws.identity_coef[b / 2] != 0.0 && B.m() == ws.n;
   if (B.identity) {
@@ -435,6 +442,7 @@ bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank)
   const double rho = r < nf ? x.segment(r, nf - r).norm() : 0.0;
   const bool independent = r < nf && addsRank(rho, ws.rows[g].norm, threshold);
   if (require_rank && !independent) return false;
+  const bool w_was_identity = m == 0 || B.w_identity;
   B.rows.push_back(g);
   auto W = B.W.topLeftCorner(m + 1, m + 1);
   W.row(m).setZero();
@@ -461,6 +469,7 @@ bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank)
     W.col(r).setZero();
     W(m, r) = 1.0;
     B.r = r + 1;
+    B.w_identity = w_was_identity && m == r;  // no N column shifted
   } else {
     if (r < nf) x.segment(r, nf - r).setZero();
     W(m, m) = 1.0;
@@ -536,6 +545,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
   // The hard row takes column c_own in pre.
   {
     const int m = P.m();
+    P.w_identity = (m == 0 || P.w_identity) && m == rp;  // no N column shifted
     P.rows.push_back(g);
     auto W = P.W.topLeftCorner(m + 1, m + 1);
     W.row(m).setZero();
@@ -573,6 +583,44 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
 
 namespace {
 
+/// Plane rotations of L's columns p, p + 1 (and of Y's) for p = first .. nl - 1 clear the
+/// super-diagonal of L's first nl rows, top-down; L's column nl (the last, with m == r) ends
+/// orthogonal to every row: it is freed.
+void clearSuperDiagonal(Workspace& ws, Block& B, int first, int nl) {
+  const int r = B.r;
+  for (int p = first; p < nl && p + 1 < r; ++p) {
+    const double a = B.L(p, p), e = B.L(p, p + 1);
+    if (e == 0.0) continue;
+    const auto [c, s, rho] = planeRotation(a, e);
+    rotate(B.L.col(p).segment(p, nl - p), B.L.col(p + 1).segment(p, nl - p), c, s);
+    B.L(p, p + 1) = 0.0;  // exactly
+    ws.y_permutation = false;
+    rotate(ws.Y.col(B.c0 + p), ws.Y.col(B.c0 + p + 1), c, s);
+  }
+}
+
+/// deleteRowByRotations for a block whose W is the identity and has no dependent row (m == r):
+/// row pos of A_b Y is L's row pos, so dropping it leaves L's later rows one place up, each with
+/// one entry beyond the diagonal, and W the identity of the rows left (its leading part). The
+/// general path would move W's row pos to the last column by m - pos rotations that only swap
+/// columns (and flip signs): W would end a signed identity, no longer skipped in the products.
+bool deleteRowOfIdentityW(Workspace& ws, Block& B, int pos, double threshold) {
+  const int r = B.r;
+  for (int j = 0; j < r; ++j) {
+    // Rows pos + 1 .. r - 1 move up; row i keeps its entries in columns 0 .. i (its lower part).
+    double* col = B.L.col(j).data();
+    for (int i = std::max(pos, j - 1); i + 1 < r; ++i) col[i] = col[i + 1];
+  }
+  B.rows.erase(B.rows.begin() + pos);
+  const int nl = r - 1;
+  clearSuperDiagonal(ws, B, pos, nl);  // rows above pos have no entry beyond their diagonal
+  B.r = nl;
+  // Rows above pos and their pivots are unchanged.
+  for (int p = pos; p < nl; ++p)
+    if (!addsRank(std::abs(B.L(p, p)), B.L.row(p).head(p + 1).norm(), threshold)) return false;
+  return true;
+}
+
 /// Row deletion by plane rotations (Golub & Van Loan, Sec. 12.5.3, mirrored
 /// for a lower-triangular L): rotations of W's columns concentrate W's row
 /// `pos` on one column, the same rotations of H's rows leave L lower
@@ -582,6 +630,8 @@ namespace {
 /// the rank threshold (the caller then refactorises the block).
 bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
   const int m = B.m(), r = B.r;
+  if (B.w_identity && m == r) return deleteRowOfIdentityW(ws, B, pos, threshold);
+  B.w_identity = false;
   auto W = B.W.topLeftCorner(m, m);
   // 1. W's row over the N columns gathered into column r (H's N rows are zero
   //    in the block's columns: no fill).
@@ -614,15 +664,7 @@ bool deleteRowByRotations(Workspace& ws, Block& B, int pos, double threshold) {
   const int nl = m > r ? r : r - 1;  // L rows left (the deleted one was L row r - 1 when m == r)
   // 4. Column rotations clear the super-diagonal, top-down; with m == r the
   //    last column ends orthogonal to every row: it is freed.
-  for (int p = 0; p < nl && p + 1 < r; ++p) {
-    const double a = B.L(p, p), e = B.L(p, p + 1);
-    if (e == 0.0) continue;
-    const auto [c, s, rho] = planeRotation(a, e);
-    rotate(B.L.col(p).segment(p, nl - p), B.L.col(p + 1).segment(p, nl - p), c, s);
-    B.L(p, p + 1) = 0.0;  // exactly
-    ws.y_permutation = false;
-    rotate(ws.Y.col(B.c0 + p), ws.Y.col(B.c0 + p + 1), c, s);
-  }
+  clearSuperDiagonal(ws, B, 0, nl);
   B.r = nl;
   for (int p = 0; p < nl; ++p)
     if (!addsRank(std::abs(B.L(p, p)), B.L.row(p).head(p + 1).norm(), threshold)) return false;
@@ -656,6 +698,7 @@ void removeRow(Workspace& ws, int b, int pos, double threshold) {
     B.rows.erase(B.rows.begin() + pos);
     B.r = 0;
     if (m - 1 > 0) B.W.topLeftCorner(m - 1, m - 1).setIdentity();
+    B.w_identity = true;
     return;
   }
   if (deleteRowByRotations(ws, B, pos, threshold)) return;
@@ -683,7 +726,8 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
     ws.rowProducts(B.rows, m, yf, x);
     double max_norm = 0.0;
     for (int i = 0; i < m; ++i) max_norm = std::max(max_norm, ws.rows[B.rows[i]].norm);
-    columnDots(B.W.topLeftCorner(m, m), x, xw);
+    if (B.w_identity) xw = x;
+    else columnDots(B.W.topLeftCorner(m, m), x, xw);
     const int mn = m - r;
     if (mn > 0 && addsRank(xw.tail(mn).norm(), max_norm, threshold)) {
       // A dependent row reaches into f: a reflection on the N rows (W's N
@@ -693,6 +737,7 @@ void passFreedColumn(Workspace& ws, int b, int last, double threshold) {
       auto essential = ws.hh_essential.head(mn - 1);
       xw.tail(mn).makeHouseholder(essential, tau, beta);
       B.W.block(0, r, m, mn).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+      B.w_identity = false;
       auto tmp = ws.hh_work.head(m);
       tmp = B.W.col(r).head(m);
       for (int j = r; j > 0; --j) B.W.col(j).head(m) = B.W.col(j - 1).head(m);
@@ -752,7 +797,7 @@ double decompositionError(const Workspace& ws, int last) {
       if (B.r != nf) err = std::max(err, 1.0);
       continue;
     }
-    for (int i = 0; i < B.m(); ++i) {
+    for (int i = 0; i < B.m() && nf > 0; ++i) {  // (no column left: nothing to compare)
       ws.rowCoordinates(B.rows[i], B.c0, coords.head(nf));
       Eigen::RowVectorXd expect = Eigen::RowVectorXd::Zero(nf);
       if (B.r > 0)
@@ -760,6 +805,8 @@ double decompositionError(const Workspace& ws, int last) {
       err = std::max(err, (coords.head(nf) - expect).cwiseAbs().maxCoeff() / std::max(1.0, ws.rows[B.rows[i]].norm));
     }
     if (b > 0 && B.c0 != blockEnd(ws, b - 1)) err = std::max(err, 1.0);
+    // The products with W are skipped on this flag's word: it must be exact.
+    if (B.w_identity && !B.W.topLeftCorner(B.m(), B.m()).isIdentity(0.0)) err = std::max(err, 1.0);
   }
   return err;
 }

@@ -54,6 +54,10 @@ struct Block {
   bool identity = false;
   std::vector<int> rows;  ///< global row indices, in the row order of W
   Eigen::MatrixXd W;      ///< capacity x capacity; top-left m x m used
+  /// W is exactly the m x m identity (no dependent row was folded and no rotation touched it:
+  /// pre blocks of hard rows and most task blocks). Set by every write of W in decomposition.cpp;
+  /// the products with W (targets, multipliers, a freed column) are then skipped.
+  bool w_identity = false;
   Eigen::MatrixXd L;      ///< capacity x capacity; top-left r x r used (lower triangular)
   int m() const { return static_cast<int>(rows.size()); }
 };
