@@ -2,13 +2,16 @@
 // Eigen above them) checked against independent computations:
 // - a block's triangular solves (solver/src/hcod/small_triangular.hpp) against an LU solve of
 //   the same triangle, in a buffer wider than the block (as a block's L);
-// - A^T x by column dots (solver/src/hcod/column_dots.hpp) against sums written out.
+// - A^T x by column dots (solver/src/hcod/column_dots.hpp) against sums written out;
+// - the compact-WY products of few reflections (solver/src/hcod/small_products.hpp) against
+//   Eigen's products, on slices of wider buffers (as Y's columns and a block's V).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <random>
 
 #include "hcod/column_dots.hpp"
+#include "hcod/small_products.hpp"
 #include "hcod/small_triangular.hpp"
 
 namespace {
@@ -105,6 +108,46 @@ TEST(ColumnDots, MatchSumsWrittenOutOnBlocksOfEveryWidth) {
       EXPECT_NEAR(out[c], expect, 1e-12 * (1.0 + std::abs(expect))) << "m x r block, r = " << r;
     }
   }
+}
+
+TEST(SmallProducts, MatchEigensProductsOnSlicesOfEveryShape) {
+  // (Without AVX-512 these are the plain loops, which the solver does not call; checked all the same.)
+  std::mt19937 rng(13);
+  std::normal_distribution<double> normal;
+  auto random = [&](int rows, int cols) { return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return normal(rng); })); };
+  int checked = 0;
+  for (int rows : {1, 5, 8, 9, 16, 36, 37}) {
+    for (int nf : {1, 7, 27}) {
+      for (int r = 1; r <= hqp::detail::kSmallProductColumns; ++r) {
+        // X: nf columns from column 2 of a buffer with 3 spare rows below (stride rows + 3).
+        Eigen::MatrixXd Xbuf = random(rows + 3, nf + 4), Vbuf = random(nf + 2, r + 1), XVbuf = random(rows + 5, r + 2);
+        auto X = Xbuf.block(0, 2, rows, nf);
+        auto V = Vbuf.block(1, 1, nf, r);
+        const Eigen::MatrixXd expect_xv = X * V;
+        const Eigen::MatrixXd XVbuf_before = XVbuf;
+        hqp::detail::smallProduct(X.data(), static_cast<int>(Xbuf.outerStride()), rows, nf, V.data(),
+                                  static_cast<int>(Vbuf.outerStride()), r, XVbuf.data(), static_cast<int>(XVbuf.outerStride()));
+        EXPECT_LT((XVbuf.topLeftCorner(rows, r) - expect_xv).cwiseAbs().maxCoeff(), 1e-12 * (1 + nf))
+            << "rows " << rows << " nf " << nf << " r " << r;
+        // Nothing beyond the rows x r result is written (the last packet of rows is masked).
+        EXPECT_EQ(XVbuf.bottomRows(5), XVbuf_before.bottomRows(5));
+        EXPECT_EQ(XVbuf.rightCols(2), XVbuf_before.rightCols(2));
+
+        const Eigen::MatrixXd XV = random(rows, r);
+        const Eigen::MatrixXd Xbuf_before = Xbuf;
+        const Eigen::MatrixXd expect_x = X - XV * V.transpose();
+        hqp::detail::smallSubtractProductTransposed(X.data(), static_cast<int>(Xbuf.outerStride()), rows, nf, XV.data(),
+                                                    static_cast<int>(XV.outerStride()), V.data(),
+                                                    static_cast<int>(Vbuf.outerStride()), r);
+        EXPECT_LT((X - expect_x).cwiseAbs().maxCoeff(), 1e-12 * (1 + r)) << "rows " << rows << " nf " << nf << " r " << r;
+        EXPECT_EQ(Xbuf.bottomRows(3), Xbuf_before.bottomRows(3));
+        EXPECT_EQ(Xbuf.leftCols(2), Xbuf_before.leftCols(2));
+        EXPECT_EQ(Xbuf.rightCols(2), Xbuf_before.rightCols(2));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 7 * 3 * hqp::detail::kSmallProductColumns);
 }
 
 }  // namespace

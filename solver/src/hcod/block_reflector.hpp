@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "small_products.hpp"
+
 namespace hqp::detail {
 
 /// From this many reflections on, the compact-WY code below uses matrix products (V^T V,
@@ -67,12 +69,25 @@ void applyBlockReflectorOnTheRight(XType&& X, const Eigen::Ref<const Eigen::Matr
     applyBlockReflectorByProducts(X, V, T, XV, XVT);
     return;
   }
-  XV.noalias() = X * V;
+  // Few reflections (a task's rows): hand-written products, see small_products.hpp.
+  const bool small = kHaveSmallProducts && r <= kSmallProductColumns && X.innerStride() == 1;
+  const int rows = static_cast<int>(X.rows()), nf = static_cast<int>(X.cols());
+  if (small) {
+    smallProduct(X.data(), static_cast<int>(X.outerStride()), rows, nf, V.data(), static_cast<int>(V.outerStride()),
+                 r, XV.data(), static_cast<int>(XV.outerStride()));
+  } else {
+    XV.noalias() = X * V;
+  }
   for (int j = r - 1; j >= 0; --j) {  // XV <- XV T in place (T upper triangular)
     XV.col(j) *= T(j, j);
     for (int q = 0; q < j; ++q) XV.col(j) += T(q, j) * XV.col(q);
   }
-  X.noalias() -= XV * V.transpose();
+  if (small) {
+    smallSubtractProductTransposed(X.data(), static_cast<int>(X.outerStride()), rows, nf, XV.data(),
+                                   static_cast<int>(XV.outerStride()), V.data(), static_cast<int>(V.outerStride()), r);
+  } else {
+    X.noalias() -= XV * V.transpose();
+  }
 }
 
 }  // namespace hqp::detail

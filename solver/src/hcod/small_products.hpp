@@ -1,0 +1,115 @@
+// The two matrix products of a compact-WY application to Y (block_reflector.hpp) when the
+// block has few reflections: XV = X V and X -= XV V^T, with X the n x nf slice of Y's columns
+// that a block's factorisation reflects (n = 36, nf ~ 30, r = 3 or 6 for a task of the humanoid
+// stacks). At these sizes Eigen's matrix product spends more on its blocking and packing than on
+// the flops (36 x 27 by 27 x 6: 321 ns, and 290 ns for the update, on the AVX-512 machine).
+// Here each packet of 8 rows of X is read once per column and multiplied by V's entries
+// (broadcast), with the r columns of the result in registers; the last packet of rows is masked.
+// Without AVX-512 the callers use Eigen's products (the plain loops there are for the tests).
+#pragma once
+
+#include <Eigen/Core>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace hqp::detail {
+
+/// Up to this many reflections the kernels below apply (their result columns sit in registers).
+inline constexpr int kSmallProductColumns = 8;
+
+#if defined(__AVX512F__)
+inline constexpr bool kHaveSmallProducts = true;
+
+inline __mmask8 rowMask(int left) {
+  return left >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << left) - 1u);
+}
+
+// R, the number of columns, is a template argument so that the R accumulators stay in registers
+// (with a run-time count they live on the stack, and each FMA waits on a store).
+template <int R>
+inline void smallProductR(const double* X, int ldx, int rows, int nf, const double* V, int ldv, double* XV, int ldxv) {
+  for (int i0 = 0; i0 < rows; i0 += 8) {
+    const __mmask8 mask = rowMask(rows - i0);
+    __m512d acc[R];
+    for (int j = 0; j < R; ++j) acc[j] = _mm512_setzero_pd();
+    for (int k = 0; k < nf; ++k) {
+      const __m512d x = _mm512_maskz_loadu_pd(mask, X + static_cast<Eigen::Index>(k) * ldx + i0);
+      for (int j = 0; j < R; ++j)
+        acc[j] = _mm512_fmadd_pd(x, _mm512_set1_pd(V[k + static_cast<Eigen::Index>(j) * ldv]), acc[j]);
+    }
+    for (int j = 0; j < R; ++j) _mm512_mask_storeu_pd(XV + static_cast<Eigen::Index>(j) * ldxv + i0, mask, acc[j]);
+  }
+}
+
+template <int R>
+inline void smallSubtractR(double* X, int ldx, int rows, int nf, const double* XV, int ldxv, const double* V, int ldv) {
+  for (int i0 = 0; i0 < rows; i0 += 8) {
+    const __mmask8 mask = rowMask(rows - i0);
+    __m512d xv[R];
+    for (int j = 0; j < R; ++j) xv[j] = _mm512_maskz_loadu_pd(mask, XV + static_cast<Eigen::Index>(j) * ldxv + i0);
+    for (int k = 0; k < nf; ++k) {
+      double* col = X + static_cast<Eigen::Index>(k) * ldx + i0;
+      __m512d x = _mm512_maskz_loadu_pd(mask, col);
+      for (int j = 0; j < R; ++j)
+        x = _mm512_fnmadd_pd(xv[j], _mm512_set1_pd(V[k + static_cast<Eigen::Index>(j) * ldv]), x);
+      _mm512_mask_storeu_pd(col, mask, x);
+    }
+  }
+}
+
+/// XV (rows x r, column-major, stride ldxv) = X (rows x nf, stride ldx) V (nf x r, stride ldv),
+/// 1 <= r <= kSmallProductColumns.
+inline void smallProduct(const double* X, int ldx, int rows, int nf, const double* V, int ldv, int r, double* XV,
+                         int ldxv) {
+  switch (r) {
+    case 1: return smallProductR<1>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+    case 2: return smallProductR<2>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+    case 3: return smallProductR<3>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+    case 4: return smallProductR<4>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+    case 5: return smallProductR<5>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+    case 6: return smallProductR<6>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+    case 7: return smallProductR<7>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+    default: return smallProductR<8>(X, ldx, rows, nf, V, ldv, XV, ldxv);
+  }
+}
+
+/// X (rows x nf, stride ldx) -= XV (rows x r, stride ldxv) V^T (V: nf x r, stride ldv),
+/// 1 <= r <= kSmallProductColumns.
+inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf, const double* XV, int ldxv,
+                                           const double* V, int ldv, int r) {
+  switch (r) {
+    case 1: return smallSubtractR<1>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+    case 2: return smallSubtractR<2>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+    case 3: return smallSubtractR<3>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+    case 4: return smallSubtractR<4>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+    case 5: return smallSubtractR<5>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+    case 6: return smallSubtractR<6>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+    case 7: return smallSubtractR<7>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+    default: return smallSubtractR<8>(X, ldx, rows, nf, XV, ldxv, V, ldv);
+  }
+}
+#else
+// Plain loops, correct but not faster than Eigen's products: the callers take Eigen's.
+inline constexpr bool kHaveSmallProducts = false;
+inline void smallProduct(const double* X, int ldx, int rows, int nf, const double* V, int ldv, int r, double* XV,
+                         int ldxv) {
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < rows; ++i) {
+      double s = 0.0;
+      for (int k = 0; k < nf; ++k) s += X[i + static_cast<Eigen::Index>(k) * ldx] * V[k + static_cast<Eigen::Index>(j) * ldv];
+      XV[i + static_cast<Eigen::Index>(j) * ldxv] = s;
+    }
+}
+inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf, const double* XV, int ldxv,
+                                           const double* V, int ldv, int r) {
+  for (int k = 0; k < nf; ++k)
+    for (int j = 0; j < r; ++j)
+      for (int i = 0; i < rows; ++i)
+        X[i + static_cast<Eigen::Index>(k) * ldx] -=
+            XV[i + static_cast<Eigen::Index>(j) * ldxv] * V[k + static_cast<Eigen::Index>(j) * ldv];
+}
+#endif
+
+}  // namespace hqp::detail
