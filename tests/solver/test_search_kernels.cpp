@@ -150,4 +150,28 @@ TEST(SmallProducts, MatchEigensProductsOnSlicesOfEveryShape) {
   EXPECT_EQ(checked, 7 * 3 * hqp::detail::kSmallProductColumns);
 }
 
+TEST(SmallProducts, HouseholderReflectionMatchesEigens) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal;
+  for (int rows : {1, 7, 8, 12, 36, 41}) {
+    for (int len : {1, 2, 9, 30}) {
+      Eigen::MatrixXd buf = Eigen::MatrixXd::NullaryExpr(rows + 2, len + 3, [&] { return normal(rng); });
+      Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(len, [&] { return normal(rng); });
+      Eigen::VectorXd essential(std::max(len - 1, 1));
+      double tau = 0, beta = 0;
+      auto ess = essential.head(len - 1);
+      x.makeHouseholder(ess, tau, beta);
+      Eigen::MatrixXd expect = buf;
+      Eigen::VectorXd work(rows + 2);
+      expect.block(0, 1, rows, len).applyHouseholderOnTheRight(ess, tau, work.data());
+      hqp::detail::smallApplyHouseholderOnTheRight(buf.col(1).data(), static_cast<int>(buf.outerStride()), rows, len,
+                                                   ess.data(), tau);
+      // The reflected block matches; the rows below it and the other columns are untouched.
+      EXPECT_LT((buf - expect).cwiseAbs().maxCoeff(), 1e-12 * (1 + len)) << "rows " << rows << " len " << len;
+      EXPECT_EQ(buf.bottomRows(2), expect.bottomRows(2));
+      EXPECT_EQ(buf.col(0), expect.col(0));
+    }
+  }
+}
+
 }  // namespace

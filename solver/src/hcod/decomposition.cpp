@@ -3,6 +3,7 @@
 #include "block_reflector.hpp"
 #include "column_dots.hpp"
 #include "plane_rotation.hpp"
+#include "small_products.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,17 @@ void rotate(A&& a, B&& b, double c, double s) {
   }
 }
 
+
+/// Y's columns [c0, c0 + len) <- Y (I - tau v v^T), v = [1; essential].
+template <typename Essential>
+void applyHouseholderToY(Workspace& ws, int c0, int len, const Essential& essential, double tau) {
+  auto Ycols = ws.Y.middleCols(c0, len);
+  if (kHaveSmallProducts && essential.innerStride() == 1) {
+    smallApplyHouseholderOnTheRight(Ycols.data(), static_cast<int>(ws.Y.outerStride()), ws.n, len, essential.data(), tau);
+  } else {
+    Ycols.applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+  }
+}
 
 bool addsRank(double rho, double row_norm, double threshold) {
   return rho > threshold * std::max(1.0, row_norm);
@@ -460,7 +472,7 @@ bool appendRow(Workspace& ws, int b, int g, double threshold, bool require_rank)
       auto essential = ws.hh_essential.head(len - 1);
       x.segment(r, len).makeHouseholder(essential, tau, beta);
       ws.y_permutation = false;
-      ws.Y.middleCols(B.c0 + r, len).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+      applyHouseholderToY(ws, B.c0 + r, len, essential, tau);
       B.L.row(r).head(r) = x.head(r);
       B.L(r, r) = beta;
     }
@@ -507,7 +519,7 @@ bool appendHardRow(Workspace& ws, int pre, int own, int g, double threshold, boo
     double tau = 0, beta = 0;
     auto essential = ws.hh_essential.head(nz - 1);
     x.segment(cz - P.c0, nz).makeHouseholder(essential, tau, beta);
-    ws.Y.middleCols(cz, nz).applyHouseholderOnTheRight(essential, tau, ws.hh_work.data());
+    applyHouseholderToY(ws, cz, nz, essential, tau);
     x[cz - P.c0] = beta;
     x.segment(cz - P.c0 + 1, nz - 1).setZero();
   }

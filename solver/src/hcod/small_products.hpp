@@ -1,5 +1,5 @@
 // The two matrix products of a compact-WY application to Y (block_reflector.hpp) when the
-// block has few reflections: XV = X V and X -= XV V^T, with X the n x nf slice of Y's columns
+// block has few reflections, and one reflection of Y's columns (a row's activation): XV = X V and X -= XV V^T, with X the n x nf slice of Y's columns
 // that a block's factorisation reflects (n = 36, nf ~ 30, r = 3 or 6 for a task of the humanoid
 // stacks). At these sizes Eigen's matrix product spends more on its blocking and packing than on
 // the flops (36 x 27 by 27 x 6: 321 ns, and 290 ns for the update, on the AVX-512 machine).
@@ -90,6 +90,27 @@ inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf,
     default: return smallSubtractR<8>(X, ldx, rows, nf, XV, ldxv, V, ldv);
   }
 }
+
+/// X (rows x len, stride ldx) <- X (I - tau v v^T), v = [1; essential] (one Householder
+/// reflection from the right, as Eigen's applyHouseholderOnTheRight): per packet of 8 rows,
+/// X v in a register, then the rank-one update, while the packet's columns are in L1.
+inline void smallApplyHouseholderOnTheRight(double* X, int ldx, int rows, int len, const double* essential, double tau) {
+  const __m512d t = _mm512_set1_pd(tau);
+  for (int i0 = 0; i0 < rows; i0 += 8) {
+    const __mmask8 mask = rowMask(rows - i0);
+    double* x0 = X + i0;
+    __m512d acc = _mm512_maskz_loadu_pd(mask, x0);
+    for (int k = 1; k < len; ++k)
+      acc = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, x0 + static_cast<Eigen::Index>(k) * ldx),
+                            _mm512_set1_pd(essential[k - 1]), acc);
+    acc = _mm512_mul_pd(acc, t);
+    _mm512_mask_storeu_pd(x0, mask, _mm512_sub_pd(_mm512_maskz_loadu_pd(mask, x0), acc));
+    for (int k = 1; k < len; ++k) {
+      double* col = x0 + static_cast<Eigen::Index>(k) * ldx;
+      _mm512_mask_storeu_pd(col, mask, _mm512_fnmadd_pd(acc, _mm512_set1_pd(essential[k - 1]), _mm512_maskz_loadu_pd(mask, col)));
+    }
+  }
+}
 #else
 // Plain loops, correct but not faster than Eigen's products: the callers take Eigen's.
 inline constexpr bool kHaveSmallProducts = false;
@@ -109,6 +130,15 @@ inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf,
       for (int i = 0; i < rows; ++i)
         X[i + static_cast<Eigen::Index>(k) * ldx] -=
             XV[i + static_cast<Eigen::Index>(j) * ldxv] * V[k + static_cast<Eigen::Index>(j) * ldv];
+}
+inline void smallApplyHouseholderOnTheRight(double* X, int ldx, int rows, int len, const double* essential, double tau) {
+  for (int i = 0; i < rows; ++i) {
+    double acc = X[i];
+    for (int k = 1; k < len; ++k) acc += X[i + static_cast<Eigen::Index>(k) * ldx] * essential[k - 1];
+    acc *= tau;
+    X[i] -= acc;
+    for (int k = 1; k < len; ++k) X[i + static_cast<Eigen::Index>(k) * ldx] -= acc * essential[k - 1];
+  }
 }
 #endif
 
