@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <vector>
 
 #include "hcod/column_dots.hpp"
 #include "hcod/small_products.hpp"
@@ -19,6 +20,7 @@ namespace {
 using hqp::detail::columnDots;
 using hqp::detail::kColumnDotsRowsUpTo;
 using hqp::detail::kColumnDotsUpTo;
+using hqp::detail::kMediumTriangular;
 using hqp::detail::kSmallTriangular;
 using hqp::detail::solveLowerInPlace;
 using hqp::detail::solveLowerTransposedInPlace;
@@ -26,13 +28,18 @@ using hqp::detail::solveLowerTransposedInPlace;
 TEST(SmallTriangular, SolvesMatchAnLuSolveOfTheTriangle) {
   std::mt19937 rng(11);
   std::normal_distribution<double> normal;
-  const int n = 12;
-  for (int trial = 0; trial < 50; ++trial) {
-    for (int r = 1; r <= 2 * kSmallTriangular; ++r) {
+  const int n = 72;
+  // Every size of the plain loops, of the right-looking solves above them, and Eigen's beyond.
+  std::vector<int> sizes;
+  for (int r = 1; r <= 2 * kSmallTriangular; ++r) sizes.push_back(r);
+  for (int r : {12, 20, 33, kMediumTriangular - 1, kMediumTriangular, kMediumTriangular + 1, n - 2}) sizes.push_back(r);
+  for (int trial = 0; trial < 20; ++trial) {
+    for (int r : sizes) {
       Eigen::MatrixXd L(n, n + 1);  // a block's L: capacity x (capacity + 1), r x r used
+      // Off-diagonal entries of size 1 / sqrt(r): a well-conditioned triangle at every size.
       for (int j = 0; j < L.cols(); ++j)
-        for (int i = 0; i < n; ++i) L(i, j) = normal(rng);
-      for (int i = 0; i < r; ++i) L(i, i) = (i % 2 ? -1.0 : 1.0) * (1.0 + std::abs(L(i, i)));
+        for (int i = 0; i < n; ++i) L(i, j) = normal(rng) / std::sqrt(static_cast<double>(r));
+      for (int i = 0; i < r; ++i) L(i, i) = (i % 2 ? -1.0 : 1.0) * (1.0 + std::abs(normal(rng)));
       // The upper part of the r x r corner is not maintained in a block's L: it must not be read.
       const Eigen::MatrixXd T = L.topLeftCorner(r, r).triangularView<Eigen::Lower>();
       Eigen::VectorXd b(r);

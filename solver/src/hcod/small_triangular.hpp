@@ -3,7 +3,12 @@
 // level's pre block holds a few hard rows): up to kSmallTriangular rows the
 // plain loops below beat Eigen's blocked solver, whose set-up costs more than
 // the flops there (r = 1, 2, 3: 9, 11, 15-22 ns against 3, 4-5, 7-10 ns on
-// the AVX-512 machine); from r = 6 on Eigen's is as fast or faster.
+// the AVX-512 machine). Above them, up to kMediumTriangular rows, the solves are a chain of one
+// row after the other (latency, not flops): the diagonal's inverses are taken first (independent
+// divisions) so that each row of the chain costs a multiplication and one FMA of the next row,
+// and L^{-T} is solved right-looking (x_j known: x_i -= L(j, i) x_j for every i < j, off the
+// chain) instead of Eigen's dot per row. L^T x: r = 8, 20, 32, 64: 45, 189, 336, 760 ns
+// (Eigen) against 30, 95, 174, 557 ns; L x: 60, 158, 255, 520 against 40, 119, 197, 446 ns.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,12 +16,23 @@
 namespace hqp::detail {
 
 constexpr int kSmallTriangular = 4;
+constexpr int kMediumTriangular = 64;
 
 /// x := L^{-1} x for the r x r lower triangle of L.
 template <typename Matrix, typename Vector>
 inline void solveLowerInPlace(const Matrix& L, int r, Vector&& x) {
-  if (r > kSmallTriangular) {
+  if (r > kMediumTriangular) {
     L.topLeftCorner(r, r).template triangularView<Eigen::Lower>().solveInPlace(x);
+    return;
+  }
+  if (r > kSmallTriangular) {
+    double inv[kMediumTriangular];
+    for (int i = 0; i < r; ++i) inv[i] = 1.0 / L(i, i);
+    for (int i = 0; i < r; ++i) {
+      const double xi = x[i] * inv[i];
+      x[i] = xi;
+      for (int j = i + 1; j < r; ++j) x[j] -= xi * L(j, i);
+    }
     return;
   }
   for (int i = 0; i < r; ++i) {
@@ -29,8 +45,18 @@ inline void solveLowerInPlace(const Matrix& L, int r, Vector&& x) {
 /// x := L^{-T} x for the r x r lower triangle of L.
 template <typename Matrix, typename Vector>
 inline void solveLowerTransposedInPlace(const Matrix& L, int r, Vector&& x) {
-  if (r > kSmallTriangular) {
+  if (r > kMediumTriangular) {
     L.topLeftCorner(r, r).transpose().template triangularView<Eigen::Upper>().solveInPlace(x);
+    return;
+  }
+  if (r > kSmallTriangular) {
+    double inv[kMediumTriangular];
+    for (int i = 0; i < r; ++i) inv[i] = 1.0 / L(i, i);
+    for (int j = r - 1; j >= 0; --j) {
+      const double xj = x[j] * inv[j];
+      x[j] = xj;
+      for (int i = 0; i < j; ++i) x[i] -= L(j, i) * xj;
+    }
     return;
   }
   for (int i = r - 1; i >= 0; --i) {
