@@ -7,8 +7,9 @@
 // row after the other (latency, not flops): the diagonal's inverses are taken first (independent
 // divisions) so that each row of the chain costs a multiplication and one FMA of the next row,
 // and L^{-T} is solved right-looking (x_j known: x_i -= L(j, i) x_j for every i < j, off the
-// chain) instead of Eigen's dot per row. L^T x: r = 8, 20, 32, 64: 45, 189, 336, 760 ns
-// (Eigen) against 30, 95, 174, 557 ns; L x: 60, 158, 255, 520 against 40, 119, 197, 446 ns.
+// chain) instead of Eigen's dot per row; the chain's next entry is updated first and kept in a
+// register (not stored and loaded back). L^T x: r = 8, 20, 40, 64: 45, 189, 440, 777 ns (Eigen)
+// against 22, 71, 195, 433 ns; L x: 59, 158, 320, 517 against 34, 111, 245, 435 ns.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,10 +29,14 @@ inline void solveLowerInPlace(const Matrix& L, int r, Vector&& x) {
   if (r > kSmallTriangular) {
     double inv[kMediumTriangular];
     for (int i = 0; i < r; ++i) inv[i] = 1.0 / L(i, i);
+    // The next row's entry is updated first, in a register (the chain); the others after it.
+    double next = x[0];
     for (int i = 0; i < r; ++i) {
-      const double xi = x[i] * inv[i];
+      const double xi = next * inv[i];
       x[i] = xi;
-      for (int j = i + 1; j < r; ++j) x[j] -= xi * L(j, i);
+      if (i + 1 == r) break;
+      next = x[i + 1] - xi * L(i + 1, i);
+      for (int j = i + 2; j < r; ++j) x[j] -= xi * L(j, i);
     }
     return;
   }
@@ -52,10 +57,13 @@ inline void solveLowerTransposedInPlace(const Matrix& L, int r, Vector&& x) {
   if (r > kSmallTriangular) {
     double inv[kMediumTriangular];
     for (int i = 0; i < r; ++i) inv[i] = 1.0 / L(i, i);
+    double next = x[r - 1];
     for (int j = r - 1; j >= 0; --j) {
-      const double xj = x[j] * inv[j];
+      const double xj = next * inv[j];
       x[j] = xj;
-      for (int i = 0; i < j; ++i) x[i] -= L(j, i) * xj;
+      if (j == 0) break;
+      next = x[j - 1] - L(j, j - 1) * xj;
+      for (int i = 0; i < j - 1; ++i) x[i] -= L(j, i) * xj;
     }
     return;
   }
