@@ -155,6 +155,18 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
       }
     }
     detectScaledIdentity(ws, k, L);
+    ws.level_all_bounds[k] = m > 0 && dense == 0;
+    if (ws.level_all_bounds[k]) {
+      for (int i = 0; i < m; ++i) {
+        const detail::RowInfo& r = rows[i];
+        const int g = ws.level_offset[k] + i;
+        ws.bnd_var[g] = r.bound_var;
+        ws.bnd_coef[g] = r.bound_coef;
+        ws.bnd_lb[g] = r.lb;
+        ws.bnd_ub[g] = r.ub;
+        ws.bnd_norm[g] = r.norm;
+      }
+    }
   }
   return equality_only;
 }

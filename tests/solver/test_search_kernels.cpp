@@ -4,14 +4,18 @@
 //   the same triangle, in a buffer wider than the block (as a block's L);
 // - A^T x by column dots (solver/src/hcod/column_dots.hpp) against sums written out;
 // - the compact-WY products of few reflections (solver/src/hcod/small_products.hpp) against
-//   Eigen's products, on slices of wider buffers (as Y's columns and a block's V).
+//   Eigen's products, on slices of wider buffers (as Y's columns and a block's V);
+// - the ratio test of a level of simple bounds 8 rows at a time (ratio_test_bounds.hpp)
+//   against the row-by-row loop it replaces.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <limits>
 #include <random>
 #include <vector>
 
 #include "hcod/column_dots.hpp"
+#include "hcod/ratio_test_bounds.hpp"
 #include "hcod/small_products.hpp"
 #include "hcod/small_triangular.hpp"
 
@@ -179,6 +183,95 @@ TEST(SmallProducts, HouseholderReflectionMatchesEigens) {
       EXPECT_EQ(buf.col(0), expect.col(0));
     }
   }
+}
+
+/// ActiveSearch::ratioTest's loop for rows [first, end) of simple bounds (not under Bland's rule).
+void scalarBoundRatioTest(const hqp::detail::Workspace& ws, int first, int end, const Eigen::VectorXd& d,
+                          const Eigen::VectorXd& u, double dn, double& best, int& blocking, signed char& side) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (int g = first; g < end; ++g) {
+    const hqp::detail::RowInfo& r = ws.rows[g];
+    if (r.block >= 0 || r.equality) continue;
+    const double ad = r.bound_coef * d[r.bound_var];
+    if (std::abs(ad) <= 1e-12 * r.norm * dn) continue;
+    const double bound = ad > 0 ? r.ub : r.lb;
+    if (std::abs(bound) == kInf) continue;
+    const double t = std::max((bound - r.bound_coef * u[r.bound_var]) / ad, 0.0);
+    if (t >= 1.0) continue;
+    if (blocking < 0 || t < best) {
+      best = t;
+      blocking = g;
+      side = ad > 0 ? 1 : -1;
+    }
+  }
+}
+
+TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
+  if (!hqp::detail::kHaveBoundRatioTest) {
+    // The solver runs the row-by-row loop here: nothing else to compare.
+    SUCCEED() << "built without AVX-512 VL: the ratio test's scalar loop is the only path";
+    return;
+  }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::mt19937 rng(23);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int blocked = 0, kept_given = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = 3 + trial % 40;
+    const int rows = 1 + trial % 29;
+    hqp::Problem p;
+    p.n = n;
+    hqp::Level L;
+    L.A = Eigen::MatrixXd::Zero(rows, n);
+    L.lb.resize(rows);
+    L.ub.resize(rows);
+    p.levels.push_back(L);
+    hqp::detail::Workspace ws;
+    ws.resize(p);
+    for (int g = 0; g < rows; ++g) {
+      hqp::detail::RowInfo& r = ws.rows[g];
+      r.bound_var = std::uniform_int_distribution<int>(0, n - 1)(rng);
+      r.bound_coef = (unit(rng) < 0.5 ? -1.0 : 1.0) * (0.2 + unit(rng));
+      r.norm = std::abs(r.bound_coef);
+      r.lb = unit(rng) < 0.15 ? -kInf : -unit(rng);
+      r.ub = unit(rng) < 0.15 ? kInf : unit(rng);
+      if (unit(rng) < 0.1) r.ub = r.lb = -0.5 * unit(rng);  // an equality
+      r.equality = r.lb == r.ub;
+      r.block = unit(rng) < 0.3 ? std::uniform_int_distribution<int>(0, 3)(rng) : -1;  // block 0 included
+      ws.bnd_var[g] = r.bound_var;
+      ws.bnd_coef[g] = r.bound_coef;
+      ws.bnd_lb[g] = r.lb;
+      ws.bnd_ub[g] = r.ub;
+      ws.bnd_norm[g] = r.norm;
+    }
+    Eigen::VectorXd u(n), d(n);
+    for (int j = 0; j < n; ++j) {
+      u[j] = 0.6 * normal(rng);                         // some rows already beyond a bound (t = 0)
+      d[j] = unit(rng) < 0.1 ? 0.0 : 2.0 * normal(rng);  // some variables do not move
+    }
+    if (trial % 7 == 0) d[0] = 1e-15;  // below the "moves" threshold
+    const double dn = d.norm();
+    // Start from nothing found, or from a row of an earlier level with some step.
+    double best_ref = 1.0, best = 1.0;
+    int blocking_ref = -1, blocking = -1;
+    signed char side_ref = 0, side = 0;
+    if (trial % 3 == 1) {
+      best_ref = best = unit(rng);
+      blocking_ref = blocking = 1000;
+      side_ref = side = 1;
+    }
+    scalarBoundRatioTest(ws, 0, rows, d, u, dn, best_ref, blocking_ref, side_ref);
+    hqp::detail::boundLevelRatioTest(ws, 0, rows, d.data(), u.data(), dn, &best, &blocking, &side);
+    ASSERT_EQ(blocking, blocking_ref) << "trial " << trial;
+    ASSERT_EQ(best, best_ref) << "trial " << trial;
+    ASSERT_EQ(side, side_ref) << "trial " << trial;
+    blocked += blocking >= 0 && blocking != 1000;
+    kept_given += blocking == 1000;
+  }
+  // Both outcomes occur often: a row of the level blocks, or the step given stays the best.
+  EXPECT_GT(blocked, 1000);
+  EXPECT_GT(kept_given, 100);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "column_dots.hpp"
 #include "decomposition.hpp"
+#include "ratio_test_bounds.hpp"
 #include "small_triangular.hpp"
 #include "stopwatch.hpp"
 
@@ -315,6 +316,10 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
   for (int level = 0; level <= kmax; ++level) {
     if (ws_.level_inequalities[level] == 0) continue;  // equality rows never block
     const int end = ws_.level_offset[level + 1];
+    if (kHaveBoundRatioTest && ws_.level_all_bounds[level] && !bland_) {
+      boundLevelRatioTest(ws_, ws_.level_offset[level], end, ws_.d.data(), ws_.u.data(), dn, &best, &blocking, &side);
+      continue;
+    }
     for (int g = ws_.level_offset[level]; g < end; ++g) {
       const RowInfo& r = ws_.rows[g];
       if (r.block >= 0 || r.equality) continue;

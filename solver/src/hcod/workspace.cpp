@@ -49,6 +49,7 @@ bool Workspace::resize(const Problem& p) {
     cap_level.assign(L, 0);
     identity_coef.assign(L, 0.0);
     level_inequalities.assign(L, 0);
+    level_all_bounds.assign(L, 0);
     identity_target.resize(L);
     for (auto& t : identity_target) t.resize(n);
     seen.resize(n);
@@ -124,6 +125,12 @@ bool Workspace::resize(const Problem& p) {
     for (int c : cap_level) cap_max_level = std::max(cap_max_level, c);
     const int cap_block_rows = std::max(cap_max_level, cap_total);
     A.resize(cap_total, n);
+    // (+8: a packet of 8 rows read from any row of a level stays inside)
+    bnd_var.assign(cap_total + 8, 0);
+    bnd_coef.setZero(cap_total + 8);
+    bnd_lb.setZero(cap_total + 8);
+    bnd_ub.setZero(cap_total + 8);
+    bnd_norm.setZero(cap_total + 8);
     for (int b = 0; b < 2 * L + 1; ++b) {
       // Own blocks hold at most their level's rows; pre blocks hold rows of
       // higher levels, and may also receive rows that add no rank (duplicates

@@ -101,6 +101,12 @@ class Workspace {
   std::vector<char> seen;  ///< scratch for the detection
   /// Per level: its number of inequality rows (the ratio test skips levels without any).
   std::vector<int> level_inequalities;
+  /// Per level: every row is a simple bound (joint limits): the ratio test then takes the
+  /// level 8 rows at a time (ratio_test_bounds.hpp) from these copies, indexed by global row
+  /// (filled by prepareRows for such levels only): the variable, coefficient, bounds and norm.
+  std::vector<char> level_all_bounds;
+  std::vector<std::int32_t> bnd_var;
+  Eigen::VectorXd bnd_coef, bnd_lb, bnd_ub, bnd_norm;
 
   // --- decomposition ---
   Eigen::MatrixXd Y;

@@ -1,0 +1,86 @@
+// The ratio test (paper Sec. VIII, eq. 35) over a level of simple bounds (joint limits), 8 rows
+// at a time. Row by row, each bound costs two branches that no predictor learns (the side it
+// moves towards, and whether it can beat the best step so far): on the humanoid stacks those
+// were most of the ratio test's time. Here the 8 rows' steps are computed together (gathers of
+// d and u at their variables, a division per lane) and the rows that may block are masked; the
+// result is the scalar loop's: the first row, in row order, with the smallest step below the
+// best one given. AVX-512 (F and VL) only; elsewhere (and under Bland's rule) the scalar loop runs.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "workspace.hpp"
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
+
+namespace hqp::detail {
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+inline constexpr bool kHaveBoundRatioTest = true;
+
+/// Rows [first, end) of a level whose rows are all simple bounds (Workspace::bnd_*), inactive
+/// ones only (RowInfo::block < 0), along d from u; dn = ||d||. Where a row's step t (clamped at
+/// 0) is below *best, the first such row with the smallest t becomes *blocking, its step *best
+/// and its side (+1: upper bound) *side. Same arithmetic as ActiveSearch::ratioTest's loop.
+inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
+                                double* best, int* blocking, signed char* side) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const __m512d vinf = _mm512_set1_pd(inf), zero = _mm512_setzero_pd();
+  const __m512d eps_dn = _mm512_set1_pd(dn);
+  // RowInfo::block of 8 consecutive rows: a gather with the struct's stride (in ints).
+  static_assert(sizeof(RowInfo) % sizeof(std::int32_t) == 0, "RowInfo's stride in ints");
+  constexpr int kStride = static_cast<int>(sizeof(RowInfo) / sizeof(std::int32_t));
+  const __m256i lane_rows = _mm256_setr_epi32(0, kStride, 2 * kStride, 3 * kStride, 4 * kStride, 5 * kStride,
+                                              6 * kStride, 7 * kStride);
+  for (int g = first; g < end; g += 8) {
+    const int count = end - g < 8 ? end - g : 8;
+    const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1u);
+    const __m256i var = _mm256_maskz_loadu_epi32(lanes, ws.bnd_var.data() + g);
+    const __m512d coef = _mm512_maskz_loadu_pd(lanes, ws.bnd_coef.data() + g);
+    const __m512d lb = _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g);
+    const __m512d ub = _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g);
+    const __m512d norm = _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g);
+    const std::int32_t* block0 = reinterpret_cast<const std::int32_t*>(
+        reinterpret_cast<const char*>(ws.rows.data() + g) + offsetof(RowInfo, block));
+    const __m256i block = _mm256_mmask_i32gather_epi32(_mm256_set1_epi32(0), lanes, lane_rows, block0, 4);
+    const __mmask8 inactive = _mm256_mask_cmplt_epi32_mask(lanes, block, _mm256_setzero_si256());
+    if (!inactive) continue;
+    const __m512d dv = _mm512_mask_i32gather_pd(zero, inactive, var, d, 8);
+    const __m512d uv = _mm512_mask_i32gather_pd(zero, inactive, var, u, 8);
+    const __m512d ad = _mm512_mul_pd(coef, dv);
+    // |ad| > 1e-12 ||a|| ||d|| (moving), lb != ub (not an equality), towards a finite bound.
+    const __m512d abs_ad = _mm512_abs_pd(ad);
+    __mmask8 may = _mm512_mask_cmp_pd_mask(inactive, abs_ad,
+                                           _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(1e-12), norm), eps_dn), _CMP_GT_OQ);
+    may = _mm512_mask_cmp_pd_mask(may, lb, ub, _CMP_NEQ_OQ);
+    const __mmask8 up = _mm512_cmp_pd_mask(ad, zero, _CMP_GT_OQ);
+    const __m512d bound = _mm512_mask_blend_pd(up, lb, ub);
+    may = _mm512_mask_cmp_pd_mask(may, _mm512_abs_pd(bound), vinf, _CMP_NEQ_OQ);
+    if (!may) continue;
+    const __m512d slack = _mm512_sub_pd(bound, _mm512_mul_pd(coef, uv));
+    // max(slack / ad, 0) as std::max: 0 where the quotient is below 0.
+    const __m512d q = _mm512_maskz_div_pd(may, slack, ad);
+    const __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, zero, _CMP_LT_OQ), q, zero);
+    // (t >= 1 cannot beat *best <= 1: no test of its own, as the scalar loop's.)
+    const __m512d tm = _mm512_mask_blend_pd(may, vinf, t);
+    const double lowest = _mm512_reduce_min_pd(tm);
+    if (!(lowest < *best)) continue;
+    const unsigned hit = _mm512_cmp_pd_mask(tm, _mm512_set1_pd(lowest), _CMP_EQ_OQ);
+    const int lane = __builtin_ctz(hit);
+    *best = lowest;
+    *blocking = g + lane;
+    *side = ((up >> lane) & 1u) ? 1 : -1;
+  }
+}
+#else
+inline constexpr bool kHaveBoundRatioTest = false;
+inline void boundLevelRatioTest(const Workspace&, int, int, const double*, const double*, double, double*, int*,
+                                signed char*) {}
+#endif
+
+}  // namespace hqp::detail
