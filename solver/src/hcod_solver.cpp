@@ -8,6 +8,7 @@
 
 #include "hcod/active_search.hpp"
 #include "hcod/equality_fast_path.hpp"
+#include "hcod/ratio_test_bounds.hpp"
 #include "hcod/stopwatch.hpp"
 #include "hcod/workspace.hpp"
 
@@ -155,7 +156,14 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
       }
     }
     detectScaledIdentity(ws, k, L);
-    ws.level_all_bounds[k] = m > 0 && dense == 0;
+    // Dense rows 8 at a time only for short rows: both products of every inactive row cost
+    // more than the row loop's (which skips a^T u for rows moving away) from n = 50 on
+    // (scale-50 +1.5 %, scale-100 +3.5 %; collision, n = 36: -3 %).
+    const bool short_rows = ws.n <= detail::kDenseRatioTestMaxN;
+    ws.level_all_bounds[k] = m == 0 || ws.level_inequalities[k] == 0 ? 0
+                             : dense == 0                           ? 1
+                             : dense == m && short_rows             ? 2
+                                                                    : 0;
     if (ws.level_all_bounds[k]) {
       for (int i = 0; i < m; ++i) {
         const detail::RowInfo& r = rows[i];

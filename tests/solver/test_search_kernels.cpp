@@ -5,8 +5,8 @@
 // - A^T x by column dots (solver/src/hcod/column_dots.hpp) against sums written out;
 // - the compact-WY products of few reflections (solver/src/hcod/small_products.hpp) against
 //   Eigen's products, on slices of wider buffers (as Y's columns and a block's V);
-// - the ratio test of a level of simple bounds 8 rows at a time (ratio_test_bounds.hpp)
-//   against the row-by-row loop it replaces.
+// - the ratio test of a level of simple bounds, or of dense rows, 8 rows at a time
+//   (ratio_test_bounds.hpp) against the row-by-row loop it replaces.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -272,6 +272,83 @@ TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
   // Both outcomes occur often: a row of the level blocks, or the step given stays the best.
   EXPECT_GT(blocked, 1000);
   EXPECT_GT(kept_given, 100);
+}
+
+TEST(DenseRatioTest, MatchesTheRowByRowLoop) {
+  if (!hqp::detail::kHaveBoundRatioTest) {
+    SUCCEED() << "built without AVX-512 VL: the ratio test's scalar loop is the only path";
+    return;
+  }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::mt19937 rng(29);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int blocked = 0, kept_given = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int n = 2 + trial % 45;  // beyond kDenseRatioTestMaxN too: the kernel holds for any n
+    const int rows = 1 + trial % 27;
+    hqp::Problem p;
+    p.n = n;
+    hqp::Level L;
+    L.A = Eigen::MatrixXd::NullaryExpr(rows, n, [&] { return normal(rng); });
+    L.lb.resize(rows);
+    L.ub.resize(rows);
+    p.levels.push_back(L);
+    hqp::detail::Workspace ws;
+    ws.resize(p);
+    for (int g = 0; g < rows; ++g) {
+      hqp::detail::RowInfo& r = ws.rows[g];
+      ws.A.row(g) = L.A.row(g);
+      r.norm = L.A.row(g).norm();
+      r.lb = unit(rng) < 0.3 ? -kInf : -unit(rng);  // mostly one-sided, as collision rows
+      r.ub = unit(rng) < 0.3 ? kInf : unit(rng);
+      if (unit(rng) < 0.1) r.ub = r.lb = -0.5 * unit(rng);
+      r.equality = r.lb == r.ub;
+      r.block = unit(rng) < 0.3 ? std::uniform_int_distribution<int>(0, 3)(rng) : -1;
+      ws.bnd_lb[g] = r.lb;
+      ws.bnd_ub[g] = r.ub;
+      ws.bnd_norm[g] = r.norm;
+    }
+    Eigen::VectorXd u(n), d(n);
+    for (int j = 0; j < n; ++j) {
+      u[j] = 0.3 * normal(rng);
+      d[j] = 2.0 * normal(rng);
+    }
+    const double dn = d.norm();
+    double best_ref = 1.0, best = 1.0;
+    int blocking_ref = -1, blocking = -1;
+    signed char side_ref = 0, side = 0;
+    if (trial % 3 == 1) {
+      best_ref = best = unit(rng);
+      blocking_ref = blocking = 1000;
+      side_ref = side = 1;
+    }
+    // The row loop, as ActiveSearch::ratioTest runs it (a dot per row and vector).
+    for (int g = 0; g < rows; ++g) {
+      const hqp::detail::RowInfo& r = ws.rows[g];
+      if (r.block >= 0 || r.equality) continue;
+      const double ad = ws.A.row(g).dot(d);
+      if (std::abs(ad) <= 1e-12 * r.norm * dn) continue;
+      const double bound = ad > 0 ? r.ub : r.lb;
+      if (std::abs(bound) == kInf) continue;
+      const double t = std::max((bound - ws.A.row(g).dot(u)) / ad, 0.0);
+      if (t >= 1.0) continue;
+      if (blocking_ref < 0 || t < best_ref) {
+        best_ref = t;
+        blocking_ref = g;
+        side_ref = ad > 0 ? 1 : -1;
+      }
+    }
+    hqp::detail::denseLevelRatioTest(ws, 0, rows, d.data(), u.data(), dn, &best, &blocking, &side);
+    // The products add in another order: the same row, its step to rounding.
+    ASSERT_EQ(blocking, blocking_ref) << "trial " << trial;
+    ASSERT_NEAR(best, best_ref, 1e-12 * (1.0 + best_ref)) << "trial " << trial;
+    ASSERT_EQ(side, side_ref) << "trial " << trial;
+    blocked += blocking >= 0 && blocking != 1000;
+    kept_given += blocking == 1000;
+  }
+  EXPECT_GT(blocked, 500);
+  EXPECT_GT(kept_given, 30);
 }
 
 }  // namespace

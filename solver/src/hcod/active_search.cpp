@@ -317,7 +317,10 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
     if (ws_.level_inequalities[level] == 0) continue;  // equality rows never block
     const int end = ws_.level_offset[level + 1];
     if (kHaveBoundRatioTest && ws_.level_all_bounds[level] && !bland_) {
-      boundLevelRatioTest(ws_, ws_.level_offset[level], end, ws_.d.data(), ws_.u.data(), dn, &best, &blocking, &side);
+      if (ws_.level_all_bounds[level] == 1)
+        boundLevelRatioTest(ws_, ws_.level_offset[level], end, ws_.d.data(), ws_.u.data(), dn, &best, &blocking, &side);
+      else
+        denseLevelRatioTest(ws_, ws_.level_offset[level], end, ws_.d.data(), ws_.u.data(), dn, &best, &blocking, &side);
       continue;
     }
     for (int g = ws_.level_offset[level]; g < end; ++g) {

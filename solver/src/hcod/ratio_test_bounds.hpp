@@ -20,6 +20,9 @@
 
 namespace hqp::detail {
 
+/// Levels of dense rows take denseLevelRatioTest only up to this many variables (prepareRows).
+inline constexpr int kDenseRatioTestMaxN = 40;
+
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 inline constexpr bool kHaveBoundRatioTest = true;
 
@@ -77,9 +80,84 @@ inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const d
     *side = ((up >> lane) & 1u) ? 1 : -1;
   }
 }
+
+/// Lane q of the result: the sum of a[q]'s 8 entries (8 dot products' accumulators at once).
+inline __m512d sumEachOf8(const __m512d* a) {
+  const __m512d t0 = _mm512_add_pd(_mm512_unpacklo_pd(a[0], a[1]), _mm512_unpackhi_pd(a[0], a[1]));
+  const __m512d t1 = _mm512_add_pd(_mm512_unpacklo_pd(a[2], a[3]), _mm512_unpackhi_pd(a[2], a[3]));
+  const __m512d t2 = _mm512_add_pd(_mm512_unpacklo_pd(a[4], a[5]), _mm512_unpackhi_pd(a[4], a[5]));
+  const __m512d t3 = _mm512_add_pd(_mm512_unpacklo_pd(a[6], a[7]), _mm512_unpackhi_pd(a[6], a[7]));
+  const __m512d s01 = _mm512_add_pd(_mm512_shuffle_f64x2(t0, t1, _MM_SHUFFLE(2, 0, 2, 0)),
+                                    _mm512_shuffle_f64x2(t0, t1, _MM_SHUFFLE(3, 1, 3, 1)));
+  const __m512d s23 = _mm512_add_pd(_mm512_shuffle_f64x2(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)),
+                                    _mm512_shuffle_f64x2(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
+  return _mm512_add_pd(_mm512_shuffle_f64x2(s01, s23, _MM_SHUFFLE(2, 0, 2, 0)),
+                       _mm512_shuffle_f64x2(s01, s23, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+
+/// The same over rows [first, end) of a level whose rows are all dense (Workspace::A), 8 rows
+/// at a time: a^T d and a^T u of the 8 rows by packets of their entries (their sums in one
+/// transposing reduction), then the same masks and choice as boundLevelRatioTest. Its products
+/// add in another order than a dot per row (Eigen's): the steps may differ from the row loop's
+/// in their last bits.
+inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
+                                double* best, int* blocking, signed char* side) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const __m512d vinf = _mm512_set1_pd(inf), zero = _mm512_setzero_pd();
+  constexpr int kStride = static_cast<int>(sizeof(RowInfo) / sizeof(std::int32_t));
+  const __m256i lane_rows = _mm256_setr_epi32(0, kStride, 2 * kStride, 3 * kStride, 4 * kStride, 5 * kStride,
+                                              6 * kStride, 7 * kStride);
+  const int n = ws.n;
+  const Eigen::Index ld = ws.A.outerStride();
+  for (int g = first; g < end; g += 8) {
+    const int count = end - g < 8 ? end - g : 8;
+    const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1u);
+    const std::int32_t* block0 = reinterpret_cast<const std::int32_t*>(
+        reinterpret_cast<const char*>(ws.rows.data() + g) + offsetof(RowInfo, block));
+    const __m256i block = _mm256_mmask_i32gather_epi32(_mm256_set1_epi32(0), lanes, lane_rows, block0, 4);
+    const __mmask8 inactive = _mm256_mask_cmplt_epi32_mask(lanes, block, _mm256_setzero_si256());
+    if (!inactive) continue;
+    __m512d acc_d[8], acc_u[8];
+    for (int q = 0; q < 8; ++q) acc_d[q] = acc_u[q] = zero;
+    const double* a = ws.A.data() + static_cast<Eigen::Index>(g) * ld;
+    for (int j = 0; j < n; j += 8) {
+      const __mmask8 cols = n - j >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - j)) - 1u);
+      const __m512d dj = _mm512_maskz_loadu_pd(cols, d + j), uj = _mm512_maskz_loadu_pd(cols, u + j);
+      for (int q = 0; q < count; ++q) {
+        const __m512d aq = _mm512_maskz_loadu_pd(cols, a + q * ld + j);
+        acc_d[q] = _mm512_fmadd_pd(aq, dj, acc_d[q]);
+        acc_u[q] = _mm512_fmadd_pd(aq, uj, acc_u[q]);
+      }
+    }
+    const __m512d ad = sumEachOf8(acc_d), au = sumEachOf8(acc_u);
+    const __m512d lb = _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g);
+    const __m512d ub = _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g);
+    const __m512d norm = _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g);
+    __mmask8 may = _mm512_mask_cmp_pd_mask(inactive, _mm512_abs_pd(ad),
+                                           _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(1e-12), norm), _mm512_set1_pd(dn)),
+                                           _CMP_GT_OQ);
+    may = _mm512_mask_cmp_pd_mask(may, lb, ub, _CMP_NEQ_OQ);
+    const __mmask8 up = _mm512_cmp_pd_mask(ad, zero, _CMP_GT_OQ);
+    const __m512d bound = _mm512_mask_blend_pd(up, lb, ub);
+    may = _mm512_mask_cmp_pd_mask(may, _mm512_abs_pd(bound), vinf, _CMP_NEQ_OQ);
+    if (!may) continue;
+    const __m512d q = _mm512_maskz_div_pd(may, _mm512_sub_pd(bound, au), ad);
+    const __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, zero, _CMP_LT_OQ), q, zero);
+    const __m512d tm = _mm512_mask_blend_pd(may, vinf, t);
+    const double lowest = _mm512_reduce_min_pd(tm);
+    if (!(lowest < *best)) continue;
+    const unsigned hit = _mm512_cmp_pd_mask(tm, _mm512_set1_pd(lowest), _CMP_EQ_OQ);
+    const int lane = __builtin_ctz(hit);
+    *best = lowest;
+    *blocking = g + lane;
+    *side = ((up >> lane) & 1u) ? 1 : -1;
+  }
+}
 #else
 inline constexpr bool kHaveBoundRatioTest = false;
 inline void boundLevelRatioTest(const Workspace&, int, int, const double*, const double*, double, double*, int*,
+                                signed char*) {}
+inline void denseLevelRatioTest(const Workspace&, int, int, const double*, const double*, double, double*, int*,
                                 signed char*) {}
 #endif
 
