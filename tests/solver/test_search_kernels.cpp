@@ -185,6 +185,18 @@ TEST(SmallProducts, HouseholderReflectionMatchesEigens) {
   }
 }
 
+/// A ratio test's running choice: nothing found yet (every third trial but one), or a row of an
+/// earlier level (1000) blocking at `step`.
+struct RatioChoice {
+  double best = 1.0;
+  int blocking = -1;
+  signed char side = 0;
+};
+RatioChoice startingChoice(int trial, double step) {
+  if (trial % 3 != 1) return {};
+  return {step, 1000, 1};
+}
+
 /// ActiveSearch::ratioTest's loop for rows [first, end) of simple bounds (not under Bland's rule).
 void scalarBoundRatioTest(const hqp::detail::Workspace& ws, int first, int end, const Eigen::VectorXd& d,
                           const Eigen::VectorXd& u, double dn, double& best, int& blocking, signed char& side) {
@@ -207,11 +219,8 @@ void scalarBoundRatioTest(const hqp::detail::Workspace& ws, int first, int end, 
 }
 
 TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
-  if (!hqp::detail::kHaveBoundRatioTest) {
-    // The solver runs the row-by-row loop here: nothing else to compare.
-    SUCCEED() << "built without AVX-512 VL: the ratio test's scalar loop is the only path";
-    return;
-  }
+  // Without AVX-512 VL the solver runs the row-by-row loop only: nothing else to compare.
+  if (!hqp::detail::kHaveBoundRatioTest) return;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::mt19937 rng(23);
   std::normal_distribution<double> normal;
@@ -253,14 +262,10 @@ TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
     if (trial % 7 == 0) d[0] = 1e-15;  // below the "moves" threshold
     const double dn = d.norm();
     // Start from nothing found, or from a row of an earlier level with some step.
-    double best_ref = 1.0, best = 1.0;
-    int blocking_ref = -1, blocking = -1;
-    signed char side_ref = 0, side = 0;
-    if (trial % 3 == 1) {
-      best_ref = best = unit(rng);
-      blocking_ref = blocking = 1000;
-      side_ref = side = 1;
-    }
+    const RatioChoice start = startingChoice(trial, unit(rng));
+    double best_ref = start.best, best = start.best;
+    int blocking_ref = start.blocking, blocking = start.blocking;
+    signed char side_ref = start.side, side = start.side;
     scalarBoundRatioTest(ws, 0, rows, d, u, dn, best_ref, blocking_ref, side_ref);
     hqp::detail::boundLevelRatioTest(ws, 0, rows, d.data(), u.data(), dn, &best, &blocking, &side);
     ASSERT_EQ(blocking, blocking_ref) << "trial " << trial;
@@ -275,10 +280,8 @@ TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
 }
 
 TEST(DenseRatioTest, MatchesTheRowByRowLoop) {
-  if (!hqp::detail::kHaveBoundRatioTest) {
-    SUCCEED() << "built without AVX-512 VL: the ratio test's scalar loop is the only path";
-    return;
-  }
+  // Without AVX-512 VL the solver runs the row-by-row loop only: nothing else to compare.
+  if (!hqp::detail::kHaveBoundRatioTest) return;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::mt19937 rng(29);
   std::normal_distribution<double> normal;
@@ -315,14 +318,10 @@ TEST(DenseRatioTest, MatchesTheRowByRowLoop) {
       d[j] = 2.0 * normal(rng);
     }
     const double dn = d.norm();
-    double best_ref = 1.0, best = 1.0;
-    int blocking_ref = -1, blocking = -1;
-    signed char side_ref = 0, side = 0;
-    if (trial % 3 == 1) {
-      best_ref = best = unit(rng);
-      blocking_ref = blocking = 1000;
-      side_ref = side = 1;
-    }
+    const RatioChoice start = startingChoice(trial, unit(rng));
+    double best_ref = start.best, best = start.best;
+    int blocking_ref = start.blocking, blocking = start.blocking;
+    signed char side_ref = start.side, side = start.side;
     // The row loop, as ActiveSearch::ratioTest runs it (a dot per row and vector).
     for (int g = 0; g < rows; ++g) {
       const hqp::detail::RowInfo& r = ws.rows[g];

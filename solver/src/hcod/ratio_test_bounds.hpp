@@ -26,61 +26,6 @@ inline constexpr int kDenseRatioTestMaxN = 40;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 inline constexpr bool kHaveBoundRatioTest = true;
 
-/// Rows [first, end) of a level whose rows are all simple bounds (Workspace::bnd_*), inactive
-/// ones only (RowInfo::block < 0), along d from u; dn = ||d||. Where a row's step t (clamped at
-/// 0) is below *best, the first such row with the smallest t becomes *blocking, its step *best
-/// and its side (+1: upper bound) *side. Same arithmetic as ActiveSearch::ratioTest's loop.
-inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
-                                double* best, int* blocking, signed char* side) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const __m512d vinf = _mm512_set1_pd(inf), zero = _mm512_setzero_pd();
-  const __m512d eps_dn = _mm512_set1_pd(dn);
-  // RowInfo::block of 8 consecutive rows: a gather with the struct's stride (in ints).
-  static_assert(sizeof(RowInfo) % sizeof(std::int32_t) == 0, "RowInfo's stride in ints");
-  constexpr int kStride = static_cast<int>(sizeof(RowInfo) / sizeof(std::int32_t));
-  const __m256i lane_rows = _mm256_setr_epi32(0, kStride, 2 * kStride, 3 * kStride, 4 * kStride, 5 * kStride,
-                                              6 * kStride, 7 * kStride);
-  for (int g = first; g < end; g += 8) {
-    const int count = end - g < 8 ? end - g : 8;
-    const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1u);
-    const __m256i var = _mm256_maskz_loadu_epi32(lanes, ws.bnd_var.data() + g);
-    const __m512d coef = _mm512_maskz_loadu_pd(lanes, ws.bnd_coef.data() + g);
-    const __m512d lb = _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g);
-    const __m512d ub = _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g);
-    const __m512d norm = _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g);
-    const std::int32_t* block0 = reinterpret_cast<const std::int32_t*>(
-        reinterpret_cast<const char*>(ws.rows.data() + g) + offsetof(RowInfo, block));
-    const __m256i block = _mm256_mmask_i32gather_epi32(_mm256_set1_epi32(0), lanes, lane_rows, block0, 4);
-    const __mmask8 inactive = _mm256_mask_cmplt_epi32_mask(lanes, block, _mm256_setzero_si256());
-    if (!inactive) continue;
-    const __m512d dv = _mm512_mask_i32gather_pd(zero, inactive, var, d, 8);
-    const __m512d uv = _mm512_mask_i32gather_pd(zero, inactive, var, u, 8);
-    const __m512d ad = _mm512_mul_pd(coef, dv);
-    // |ad| > 1e-12 ||a|| ||d|| (moving), lb != ub (not an equality), towards a finite bound.
-    const __m512d abs_ad = _mm512_abs_pd(ad);
-    __mmask8 may = _mm512_mask_cmp_pd_mask(inactive, abs_ad,
-                                           _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(1e-12), norm), eps_dn), _CMP_GT_OQ);
-    may = _mm512_mask_cmp_pd_mask(may, lb, ub, _CMP_NEQ_OQ);
-    const __mmask8 up = _mm512_cmp_pd_mask(ad, zero, _CMP_GT_OQ);
-    const __m512d bound = _mm512_mask_blend_pd(up, lb, ub);
-    may = _mm512_mask_cmp_pd_mask(may, _mm512_abs_pd(bound), vinf, _CMP_NEQ_OQ);
-    if (!may) continue;
-    const __m512d slack = _mm512_sub_pd(bound, _mm512_mul_pd(coef, uv));
-    // max(slack / ad, 0) as std::max: 0 where the quotient is below 0.
-    const __m512d q = _mm512_maskz_div_pd(may, slack, ad);
-    const __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, zero, _CMP_LT_OQ), q, zero);
-    // (t >= 1 cannot beat *best <= 1: no test of its own, as the scalar loop's.)
-    const __m512d tm = _mm512_mask_blend_pd(may, vinf, t);
-    const double lowest = _mm512_reduce_min_pd(tm);
-    if (!(lowest < *best)) continue;
-    const unsigned hit = _mm512_cmp_pd_mask(tm, _mm512_set1_pd(lowest), _CMP_EQ_OQ);
-    const int lane = __builtin_ctz(hit);
-    *best = lowest;
-    *blocking = g + lane;
-    *side = ((up >> lane) & 1u) ? 1 : -1;
-  }
-}
-
 /// Lane q of the result: the sum of a[q]'s 8 entries (8 dot products' accumulators at once).
 inline __m512d sumEachOf8(const __m512d* a) {
   const __m512d t0 = _mm512_add_pd(_mm512_unpacklo_pd(a[0], a[1]), _mm512_unpackhi_pd(a[0], a[1]));
@@ -95,6 +40,69 @@ inline __m512d sumEachOf8(const __m512d* a) {
                        _mm512_shuffle_f64x2(s01, s23, _MM_SHUFFLE(3, 1, 3, 1)));
 }
 
+/// The common end of both kernels: for the 8 rows from g whose lanes are set in `inactive`, with
+/// a^T d = ad and a^T u = au: the rows that may block (moving: |ad| > 1e-12 ||a|| ||d||; not an
+/// equality; towards a finite bound), their steps max((bound - au) / ad, 0), and the first row
+/// with the smallest step below *best (the row loop's choice: a step >= 1 never beats *best <= 1).
+inline void chooseBlockingRow(int g, __mmask8 inactive, __m512d ad, __m512d au, __m512d lb, __m512d ub, __m512d norm,
+                              double dn, double* best, int* blocking, signed char* side) {
+  const __m512d vinf = _mm512_set1_pd(std::numeric_limits<double>::infinity()), zero = _mm512_setzero_pd();
+  __mmask8 may = _mm512_mask_cmp_pd_mask(
+      inactive, _mm512_abs_pd(ad), _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(1e-12), norm), _mm512_set1_pd(dn)),
+      _CMP_GT_OQ);
+  may = _mm512_mask_cmp_pd_mask(may, lb, ub, _CMP_NEQ_OQ);
+  const __mmask8 up = _mm512_cmp_pd_mask(ad, zero, _CMP_GT_OQ);
+  const __m512d bound = _mm512_mask_blend_pd(up, lb, ub);
+  may = _mm512_mask_cmp_pd_mask(may, _mm512_abs_pd(bound), vinf, _CMP_NEQ_OQ);
+  if (!may) return;
+  // max(slack / ad, 0) as std::max: 0 where the quotient is below 0.
+  const __m512d q = _mm512_maskz_div_pd(may, _mm512_sub_pd(bound, au), ad);
+  const __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, zero, _CMP_LT_OQ), q, zero);
+  const __m512d tm = _mm512_mask_blend_pd(may, vinf, t);
+  const double lowest = _mm512_reduce_min_pd(tm);
+  if (!(lowest < *best)) return;
+  const unsigned hit = _mm512_cmp_pd_mask(tm, _mm512_set1_pd(lowest), _CMP_EQ_OQ);
+  const int lane = __builtin_ctz(hit);
+  *best = lowest;
+  *blocking = g + lane;
+  *side = ((up >> lane) & 1u) ? 1 : -1;
+}
+
+/// RowInfo::block of rows g .. g + 7 (lanes beyond `lanes` read as active): a gather with the
+/// struct's stride; returns the lanes of inactive rows.
+inline __mmask8 inactiveLanes(const Workspace& ws, int g, __mmask8 lanes) {
+  static_assert(sizeof(RowInfo) % sizeof(std::int32_t) == 0, "RowInfo's stride in ints");
+  constexpr int kStride = static_cast<int>(sizeof(RowInfo) / sizeof(std::int32_t));
+  const __m256i lane_rows = _mm256_setr_epi32(0, kStride, 2 * kStride, 3 * kStride, 4 * kStride, 5 * kStride,
+                                              6 * kStride, 7 * kStride);
+  const std::int32_t* block0 = reinterpret_cast<const std::int32_t*>(
+      reinterpret_cast<const char*>(ws.rows.data() + g) + offsetof(RowInfo, block));
+  const __m256i block = _mm256_mmask_i32gather_epi32(_mm256_set1_epi32(0), lanes, lane_rows, block0, 4);
+  return _mm256_mask_cmplt_epi32_mask(lanes, block, _mm256_setzero_si256());
+}
+
+/// Rows [first, end) of a level whose rows are all simple bounds (Workspace::bnd_*), inactive
+/// ones only (RowInfo::block < 0), along d from u; dn = ||d||. Where a row's step t (clamped at
+/// 0) is below *best, the first such row with the smallest t becomes *blocking, its step *best
+/// and its side (+1: upper bound) *side. Same arithmetic as ActiveSearch::ratioTest's loop.
+inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
+                                double* best, int* blocking, signed char* side) {
+  const __m512d zero = _mm512_setzero_pd();
+  for (int g = first; g < end; g += 8) {
+    const int count = end - g < 8 ? end - g : 8;
+    const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1u);
+    const __mmask8 inactive = inactiveLanes(ws, g, lanes);
+    if (!inactive) continue;
+    const __m256i var = _mm256_maskz_loadu_epi32(lanes, ws.bnd_var.data() + g);
+    const __m512d coef = _mm512_maskz_loadu_pd(lanes, ws.bnd_coef.data() + g);
+    const __m512d dv = _mm512_mask_i32gather_pd(zero, inactive, var, d, 8);
+    const __m512d uv = _mm512_mask_i32gather_pd(zero, inactive, var, u, 8);
+    chooseBlockingRow(g, inactive, _mm512_mul_pd(coef, dv), _mm512_mul_pd(coef, uv),
+                      _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g), _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g),
+                      _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g), dn, best, blocking, side);
+  }
+}
+
 /// The same over rows [first, end) of a level whose rows are all dense (Workspace::A), 8 rows
 /// at a time: a^T d and a^T u of the 8 rows by packets of their entries (their sums in one
 /// transposing reduction), then the same masks and choice as boundLevelRatioTest. Its products
@@ -102,20 +110,13 @@ inline __m512d sumEachOf8(const __m512d* a) {
 /// in their last bits.
 inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
                                 double* best, int* blocking, signed char* side) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const __m512d vinf = _mm512_set1_pd(inf), zero = _mm512_setzero_pd();
-  constexpr int kStride = static_cast<int>(sizeof(RowInfo) / sizeof(std::int32_t));
-  const __m256i lane_rows = _mm256_setr_epi32(0, kStride, 2 * kStride, 3 * kStride, 4 * kStride, 5 * kStride,
-                                              6 * kStride, 7 * kStride);
+  const __m512d zero = _mm512_setzero_pd();
   const int n = ws.n;
   const Eigen::Index ld = ws.A.outerStride();
   for (int g = first; g < end; g += 8) {
     const int count = end - g < 8 ? end - g : 8;
     const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1u);
-    const std::int32_t* block0 = reinterpret_cast<const std::int32_t*>(
-        reinterpret_cast<const char*>(ws.rows.data() + g) + offsetof(RowInfo, block));
-    const __m256i block = _mm256_mmask_i32gather_epi32(_mm256_set1_epi32(0), lanes, lane_rows, block0, 4);
-    const __mmask8 inactive = _mm256_mask_cmplt_epi32_mask(lanes, block, _mm256_setzero_si256());
+    const __mmask8 inactive = inactiveLanes(ws, g, lanes);
     if (!inactive) continue;
     __m512d acc_d[8], acc_u[8];
     for (int q = 0; q < 8; ++q) acc_d[q] = acc_u[q] = zero;
@@ -129,28 +130,9 @@ inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const d
         acc_u[q] = _mm512_fmadd_pd(aq, uj, acc_u[q]);
       }
     }
-    const __m512d ad = sumEachOf8(acc_d), au = sumEachOf8(acc_u);
-    const __m512d lb = _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g);
-    const __m512d ub = _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g);
-    const __m512d norm = _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g);
-    __mmask8 may = _mm512_mask_cmp_pd_mask(inactive, _mm512_abs_pd(ad),
-                                           _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(1e-12), norm), _mm512_set1_pd(dn)),
-                                           _CMP_GT_OQ);
-    may = _mm512_mask_cmp_pd_mask(may, lb, ub, _CMP_NEQ_OQ);
-    const __mmask8 up = _mm512_cmp_pd_mask(ad, zero, _CMP_GT_OQ);
-    const __m512d bound = _mm512_mask_blend_pd(up, lb, ub);
-    may = _mm512_mask_cmp_pd_mask(may, _mm512_abs_pd(bound), vinf, _CMP_NEQ_OQ);
-    if (!may) continue;
-    const __m512d q = _mm512_maskz_div_pd(may, _mm512_sub_pd(bound, au), ad);
-    const __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, zero, _CMP_LT_OQ), q, zero);
-    const __m512d tm = _mm512_mask_blend_pd(may, vinf, t);
-    const double lowest = _mm512_reduce_min_pd(tm);
-    if (!(lowest < *best)) continue;
-    const unsigned hit = _mm512_cmp_pd_mask(tm, _mm512_set1_pd(lowest), _CMP_EQ_OQ);
-    const int lane = __builtin_ctz(hit);
-    *best = lowest;
-    *blocking = g + lane;
-    *side = ((up >> lane) & 1u) ? 1 : -1;
+    chooseBlockingRow(g, inactive, sumEachOf8(acc_d), sumEachOf8(acc_u), _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g),
+                      _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g),
+                      _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g), dn, best, blocking, side);
   }
 }
 #else

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <type_traits>
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -59,36 +60,33 @@ inline void smallSubtractR(double* X, int ldx, int rows, int nf, const double* X
   }
 }
 
+/// Calls f(std::integral_constant<int, r>) for 1 <= r <= kSmallProductColumns.
+template <typename F>
+inline void withColumnCount(int r, F&& f) {
+  switch (r) {
+    case 1: return f(std::integral_constant<int, 1>{});
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+    case 4: return f(std::integral_constant<int, 4>{});
+    case 5: return f(std::integral_constant<int, 5>{});
+    case 6: return f(std::integral_constant<int, 6>{});
+    case 7: return f(std::integral_constant<int, 7>{});
+    default: return f(std::integral_constant<int, 8>{});
+  }
+}
+
 /// XV (rows x r, column-major, stride ldxv) = X (rows x nf, stride ldx) V (nf x r, stride ldv),
 /// 1 <= r <= kSmallProductColumns.
 inline void smallProduct(const double* X, int ldx, int rows, int nf, const double* V, int ldv, int r, double* XV,
                          int ldxv) {
-  switch (r) {
-    case 1: return smallProductR<1>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-    case 2: return smallProductR<2>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-    case 3: return smallProductR<3>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-    case 4: return smallProductR<4>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-    case 5: return smallProductR<5>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-    case 6: return smallProductR<6>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-    case 7: return smallProductR<7>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-    default: return smallProductR<8>(X, ldx, rows, nf, V, ldv, XV, ldxv);
-  }
+  withColumnCount(r, [&](auto R) { smallProductR<decltype(R)::value>(X, ldx, rows, nf, V, ldv, XV, ldxv); });
 }
 
 /// X (rows x nf, stride ldx) -= XV (rows x r, stride ldxv) V^T (V: nf x r, stride ldv),
 /// 1 <= r <= kSmallProductColumns.
 inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf, const double* XV, int ldxv,
                                            const double* V, int ldv, int r) {
-  switch (r) {
-    case 1: return smallSubtractR<1>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-    case 2: return smallSubtractR<2>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-    case 3: return smallSubtractR<3>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-    case 4: return smallSubtractR<4>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-    case 5: return smallSubtractR<5>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-    case 6: return smallSubtractR<6>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-    case 7: return smallSubtractR<7>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-    default: return smallSubtractR<8>(X, ldx, rows, nf, XV, ldxv, V, ldv);
-  }
+  withColumnCount(r, [&](auto R) { smallSubtractR<decltype(R)::value>(X, ldx, rows, nf, XV, ldxv, V, ldv); });
 }
 
 /// X (rows x len, stride ldx) <- X (I - tau v v^T), v = [1; essential] (one Householder
