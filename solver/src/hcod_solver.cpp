@@ -160,11 +160,12 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
     // more than the row loop's (which skips a^T u for rows moving away) from n = 50 on
     // (scale-50 +1.5 %, scale-100 +3.5 %; collision, n = 36: -3 %).
     const bool short_rows = ws.n <= detail::kDenseRatioTestMaxN;
-    ws.level_all_bounds[k] = m == 0 || ws.level_inequalities[k] == 0 ? 0
-                             : dense == 0                           ? 1
-                             : dense == m && short_rows             ? 2
-                                                                    : 0;
-    if (ws.level_all_bounds[k]) {
+    using W = detail::Workspace;
+    ws.level_ratio_kernel[k] = m == 0 || ws.level_inequalities[k] == 0 ? W::kRatioRowLoop
+                               : dense == 0                           ? W::kRatioBounds
+                               : dense == m && short_rows             ? W::kRatioDense
+                                                                      : W::kRatioRowLoop;
+    if (ws.level_ratio_kernel[k] != W::kRatioRowLoop) {
       for (int i = 0; i < m; ++i) {
         const detail::RowInfo& r = rows[i];
         const int g = ws.level_offset[k] + i;

@@ -316,8 +316,8 @@ double ActiveSearch::ratioTest(int kmax, int& blocking, signed char& side) {
   for (int level = 0; level <= kmax; ++level) {
     if (ws_.level_inequalities[level] == 0) continue;  // equality rows never block
     const int end = ws_.level_offset[level + 1];
-    if (kHaveBoundRatioTest && ws_.level_all_bounds[level] && !bland_) {
-      if (ws_.level_all_bounds[level] == 1)
+    if (kHaveBoundRatioTest && ws_.level_ratio_kernel[level] != Workspace::kRatioRowLoop && !bland_) {
+      if (ws_.level_ratio_kernel[level] == Workspace::kRatioBounds)
         boundLevelRatioTest(ws_, ws_.level_offset[level], end, ws_.d.data(), ws_.u.data(), dn, &best, &blocking, &side);
       else
         denseLevelRatioTest(ws_, ws_.level_offset[level], end, ws_.d.data(), ws_.u.data(), dn, &best, &blocking, &side);

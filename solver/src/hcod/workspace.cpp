@@ -49,7 +49,7 @@ bool Workspace::resize(const Problem& p) {
     cap_level.assign(L, 0);
     identity_coef.assign(L, 0.0);
     level_inequalities.assign(L, 0);
-    level_all_bounds.assign(L, 0);
+    level_ratio_kernel.assign(L, kRatioRowLoop);
     identity_target.resize(L);
     for (auto& t : identity_target) t.resize(n);
     seen.resize(n);

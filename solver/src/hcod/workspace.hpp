@@ -101,11 +101,13 @@ class Workspace {
   std::vector<char> seen;  ///< scratch for the detection
   /// Per level: its number of inequality rows (the ratio test skips levels without any).
   std::vector<int> level_inequalities;
-  /// Per level: every row is a simple bound (joint limits: 1), or every row is dense (2; in A),
-  /// and the level has inequalities: the ratio test then takes the level 8 rows at a time
-  /// (ratio_test_bounds.hpp) from these copies, indexed by global row and filled by prepareRows
-  /// for such levels only: a bound's variable and coefficient, and every row's bounds and norm.
-  std::vector<char> level_all_bounds;
+  /// Per level with inequalities, how the ratio test takes it (RatioKernel): 8 rows at a time
+  /// (ratio_test_bounds.hpp) when every row is a simple bound (joint limits) or every row is
+  /// dense (short rows only), from these copies, indexed by global row and filled by
+  /// prepareRows for such levels only: a bound's variable and coefficient, every row's bounds
+  /// and norm.
+  enum RatioKernel : char { kRatioRowLoop = 0, kRatioBounds = 1, kRatioDense = 2 };
+  std::vector<char> level_ratio_kernel;
   std::vector<std::int32_t> bnd_var;
   Eigen::VectorXd bnd_coef, bnd_lb, bnd_ub, bnd_norm;
 
