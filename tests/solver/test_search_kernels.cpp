@@ -268,8 +268,10 @@ TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
     signed char side_ref = start.side, side = start.side;
     scalarBoundRatioTest(ws, 0, rows, d, u, dn, best_ref, blocking_ref, side_ref);
     hqp::detail::boundLevelRatioTest(ws, 0, rows, d.data(), u.data(), dn, &best, &blocking, &side);
+    // The same row; its step to the last bit or two (the compiler may contract coef * u and the
+    // difference into one FMA in the loop or in the kernel).
     ASSERT_EQ(blocking, blocking_ref) << "trial " << trial;
-    ASSERT_EQ(best, best_ref) << "trial " << trial;
+    ASSERT_NEAR(best, best_ref, 1e-14 * (1.0 + best_ref)) << "trial " << trial;
     ASSERT_EQ(side, side_ref) << "trial " << trial;
     blocked += blocking >= 0 && blocking != 1000;
     kept_given += blocking == 1000;

@@ -84,7 +84,9 @@ inline __mmask8 inactiveLanes(const Workspace& ws, int g, __mmask8 lanes) {
 /// Rows [first, end) of a level whose rows are all simple bounds (Workspace::bnd_*), inactive
 /// ones only (RowInfo::block < 0), along d from u; dn = ||d||. Where a row's step t (clamped at
 /// 0) is below *best, the first such row with the smallest t becomes *blocking, its step *best
-/// and its side (+1: upper bound) *side. Same arithmetic as ActiveSearch::ratioTest's loop.
+/// and its side (+1: upper bound) *side. The same operations as ActiveSearch::ratioTest's loop
+/// (where the compiler contracts a product and a difference into one FMA, in the loop or here,
+/// the steps differ in their last bit).
 inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
                                 double* best, int* blocking, signed char* side) {
   const __m512d zero = _mm512_setzero_pd();
