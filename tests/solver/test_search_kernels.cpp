@@ -197,6 +197,20 @@ RatioChoice startingChoice(int trial, double step) {
   return {step, 1000, 1};
 }
 
+/// The kernel's choice is the row loop's: the same row and side, the step to `tolerance`
+/// (relative). Counts whether a row of the level blocked or the given choice was kept.
+::testing::AssertionResult sameChoice(const RatioChoice& loop, const RatioChoice& kernel, double tolerance, int trial,
+                                      int& blocked, int& kept_given) {
+  blocked += kernel.blocking >= 0 && kernel.blocking != 1000;
+  kept_given += kernel.blocking == 1000;
+  if (kernel.blocking != loop.blocking || kernel.side != loop.side ||
+      !(std::abs(kernel.best - loop.best) <= tolerance * (1.0 + loop.best)))
+    return ::testing::AssertionFailure() << "trial " << trial << ": kernel row " << kernel.blocking << " step "
+                                         << kernel.best << " side " << int(kernel.side) << ", loop row "
+                                         << loop.blocking << " step " << loop.best << " side " << int(loop.side);
+  return ::testing::AssertionSuccess();
+}
+
 /// ActiveSearch::ratioTest's loop for rows [first, end) of simple bounds (not under Bland's rule).
 void scalarBoundRatioTest(const hqp::detail::Workspace& ws, int first, int end, const Eigen::VectorXd& d,
                           const Eigen::VectorXd& u, double dn, double& best, int& blocking, signed char& side) {
@@ -270,11 +284,7 @@ TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
     hqp::detail::boundLevelRatioTest(ws, 0, rows, d.data(), u.data(), dn, &best, &blocking, &side);
     // The same row; its step to the last bit or two (the compiler may contract coef * u and the
     // difference into one FMA in the loop or in the kernel).
-    ASSERT_EQ(blocking, blocking_ref) << "trial " << trial;
-    ASSERT_NEAR(best, best_ref, 1e-14 * (1.0 + best_ref)) << "trial " << trial;
-    ASSERT_EQ(side, side_ref) << "trial " << trial;
-    blocked += blocking >= 0 && blocking != 1000;
-    kept_given += blocking == 1000;
+    ASSERT_TRUE(sameChoice({best_ref, blocking_ref, side_ref}, {best, blocking, side}, 1e-14, trial, blocked, kept_given));
   }
   // Both outcomes occur often: a row of the level blocks, or the step given stays the best.
   EXPECT_GT(blocked, 1000);
@@ -342,11 +352,7 @@ TEST(DenseRatioTest, MatchesTheRowByRowLoop) {
     }
     hqp::detail::denseLevelRatioTest(ws, 0, rows, d.data(), u.data(), dn, &best, &blocking, &side);
     // The products add in another order: the same row, its step to rounding.
-    ASSERT_EQ(blocking, blocking_ref) << "trial " << trial;
-    ASSERT_NEAR(best, best_ref, 1e-12 * (1.0 + best_ref)) << "trial " << trial;
-    ASSERT_EQ(side, side_ref) << "trial " << trial;
-    blocked += blocking >= 0 && blocking != 1000;
-    kept_given += blocking == 1000;
+    ASSERT_TRUE(sameChoice({best_ref, blocking_ref, side_ref}, {best, blocking, side}, 1e-12, trial, blocked, kept_given));
   }
   EXPECT_GT(blocked, 500);
   EXPECT_GT(kept_given, 30);
