@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "small_products.hpp"
 #include "workspace.hpp"
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -91,8 +92,7 @@ inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const d
                                 double* best, int* blocking, signed char* side) {
   const __m512d zero = _mm512_setzero_pd();
   for (int g = first; g < end; g += 8) {
-    const int count = end - g < 8 ? end - g : 8;
-    const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1u);
+    const __mmask8 lanes = rowMask(end - g);
     const __mmask8 inactive = inactiveLanes(ws, g, lanes);
     if (!inactive) continue;
     const __m256i var = _mm256_maskz_loadu_epi32(lanes, ws.bnd_var.data() + g);
@@ -116,15 +116,15 @@ inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const d
   const int n = ws.n;
   const Eigen::Index ld = ws.A.outerStride();
   for (int g = first; g < end; g += 8) {
-    const int count = end - g < 8 ? end - g : 8;
-    const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1u);
+    const int count = end - g < 8 ? end - g : 8;  // rows in this packet
+    const __mmask8 lanes = rowMask(count);
     const __mmask8 inactive = inactiveLanes(ws, g, lanes);
     if (!inactive) continue;
     __m512d acc_d[8], acc_u[8];
     for (int q = 0; q < 8; ++q) acc_d[q] = acc_u[q] = zero;
     const double* a = ws.A.data() + static_cast<Eigen::Index>(g) * ld;
     for (int j = 0; j < n; j += 8) {
-      const __mmask8 cols = n - j >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - j)) - 1u);
+      const __mmask8 cols = rowMask(n - j);
       const __m512d dj = _mm512_maskz_loadu_pd(cols, d + j), uj = _mm512_maskz_loadu_pd(cols, u + j);
       for (int q = 0; q < count; ++q) {
         const __m512d aq = _mm512_maskz_loadu_pd(cols, a + q * ld + j);

@@ -23,6 +23,7 @@ inline constexpr int kSmallProductColumns = 8;
 #if defined(__AVX512F__)
 inline constexpr bool kHaveSmallProducts = true;
 
+/// The first min(left, 8) lanes of a packet of 8 doubles (a block's last rows, a level's last rows).
 inline __mmask8 rowMask(int left) {
   return left >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << left) - 1u);
 }
