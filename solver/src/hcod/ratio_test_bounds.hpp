@@ -120,14 +120,19 @@ inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const d
     const __mmask8 lanes = rowMask(count);
     const __mmask8 inactive = inactiveLanes(ws, g, lanes);
     if (!inactive) continue;
+    // Always 8 rows, those past the packet's end read again from its first (their lanes are
+    // outside `inactive`): with a constant count the 16 accumulators stay in registers (with
+    // the packet's row count, the compiler kept them on the stack).
+    const double* a = ws.A.data() + static_cast<Eigen::Index>(g) * ld;
+    const double* row[8];
+    for (int q = 0; q < 8; ++q) row[q] = a + (q < count ? q : 0) * ld;
     __m512d acc_d[8], acc_u[8];
     for (int q = 0; q < 8; ++q) acc_d[q] = acc_u[q] = zero;
-    const double* a = ws.A.data() + static_cast<Eigen::Index>(g) * ld;
     for (int j = 0; j < n; j += 8) {
       const __mmask8 cols = rowMask(n - j);
       const __m512d dj = _mm512_maskz_loadu_pd(cols, d + j), uj = _mm512_maskz_loadu_pd(cols, u + j);
-      for (int q = 0; q < count; ++q) {
-        const __m512d aq = _mm512_maskz_loadu_pd(cols, a + q * ld + j);
+      for (int q = 0; q < 8; ++q) {
+        const __m512d aq = _mm512_maskz_loadu_pd(cols, row[q] + j);
         acc_d[q] = _mm512_fmadd_pd(aq, dj, acc_d[q]);
         acc_u[q] = _mm512_fmadd_pd(aq, uj, acc_u[q]);
       }
