@@ -97,8 +97,10 @@ inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const d
     if (!inactive) continue;
     const __m256i var = _mm256_maskz_loadu_epi32(lanes, ws.bnd_var.data() + g);
     const __m512d coef = _mm512_maskz_loadu_pd(lanes, ws.bnd_coef.data() + g);
-    const __m512d dv = _mm512_mask_i32gather_pd(zero, inactive, var, d, 8);
-    const __m512d uv = _mm512_mask_i32gather_pd(zero, inactive, var, u, 8);
+    // Gathered for every lane of the packet, not only the inactive ones: the gathers then do
+    // not wait for the gather of RowInfo::block (chooseBlockingRow masks the active lanes).
+    const __m512d dv = _mm512_mask_i32gather_pd(zero, lanes, var, d, 8);
+    const __m512d uv = _mm512_mask_i32gather_pd(zero, lanes, var, u, 8);
     chooseBlockingRow(g, inactive, _mm512_mul_pd(coef, dv), _mm512_mul_pd(coef, uv),
                       _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g), _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g),
                       _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g), dn, best, blocking, side);
