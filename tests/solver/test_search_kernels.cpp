@@ -185,6 +185,41 @@ TEST(SmallProducts, HouseholderReflectionMatchesEigens) {
   }
 }
 
+TEST(SmallProducts, RowsTimesColumnsMatchesEigensProduct) {
+  // D = A Y for a block's rows (row-major slice of the workspace's A) and Y's last nf columns:
+  // every row count up to kSmallRowsTimesColumnsUpTo (pairs of rows and a last single one), column
+  // counts around the packet of 8, row lengths with and without a partial last packet.
+  std::mt19937 rng(19);
+  std::normal_distribution<double> normal;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  int checked = 0;
+  for (int n : {1, 6, 8, 36, 41}) {
+    for (int nf : {1, 5, 8, 9, 16, 30}) {
+      if (nf > n) continue;
+      for (int m = 1; m <= hqp::detail::kSmallRowsTimesColumnsUpTo; ++m) {
+        // A: rows 1 .. m of a row-major buffer 3 entries wider than n; Y: n x (n + 2), its last nf
+        // columns; D: a row-major buffer with spare rows and columns, which must stay untouched.
+        RowMajor Abuf = RowMajor::NullaryExpr(m + 2, n + 3, [&] { return normal(rng); });
+        Eigen::MatrixXd Y = Eigen::MatrixXd::NullaryExpr(n, n + 2, [&] { return normal(rng); });
+        RowMajor Dbuf = RowMajor::NullaryExpr(m + 2, nf + 3, [&] { return normal(rng); });
+        const RowMajor before = Dbuf;
+        const auto A = Abuf.block(1, 0, m, n);
+        const Eigen::MatrixXd expect = A * Y.rightCols(nf);
+        hqp::detail::smallRowsTimesColumns(A.data(), static_cast<int>(Abuf.outerStride()), m, n,
+                                           Y.data() + static_cast<Eigen::Index>(n + 2 - nf) * Y.outerStride(),
+                                           static_cast<int>(Y.outerStride()), nf, Dbuf.data(),
+                                           static_cast<int>(Dbuf.outerStride()));
+        EXPECT_LT((Dbuf.topLeftCorner(m, nf) - expect).cwiseAbs().maxCoeff(), 1e-12 * (1 + n))
+            << "m " << m << " n " << n << " nf " << nf;
+        EXPECT_EQ(Dbuf.bottomRows(2), before.bottomRows(2)) << "m " << m << " n " << n << " nf " << nf;
+        EXPECT_EQ(Dbuf.topRightCorner(m, 3), before.topRightCorner(m, 3)) << "m " << m << " n " << n << " nf " << nf;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 18 * hqp::detail::kSmallRowsTimesColumnsUpTo);
+}
+
 /// A ratio test's running choice: nothing found yet (every third trial but one), or a row of an
 /// earlier level (1000) blocking at `step`.
 struct RatioChoice {

@@ -436,7 +436,13 @@ void buildBlock(Workspace& ws, int b, int c0, double threshold, bool drop_depend
       ws.hX.topLeftCorner(m, nf).noalias() = rows * ws.Y.rightCols(nf);
       if (factorizeByLeftQr(ws, B, m, nf, threshold, /*x_ready=*/true)) return;
     }
-    ws.D.topLeftCorner(m, nf).noalias() = rows * ws.Y.rightCols(nf);
+    if (kHaveSmallProducts && m <= kSmallRowsTimesColumnsUpTo) {
+      smallRowsTimesColumns(rows.data(), static_cast<int>(ws.A.outerStride()), m, ws.n,
+                            ws.Y.data() + static_cast<Eigen::Index>(c0) * ws.Y.outerStride(),
+                            static_cast<int>(ws.Y.outerStride()), nf, ws.D.data(), static_cast<int>(ws.D.outerStride()));
+    } else {
+      ws.D.topLeftCorner(m, nf).noalias() = rows * ws.Y.rightCols(nf);
+    }
     factorize(ws, B, m, nf, threshold, drop_dependent, /*try_left_qr=*/false);
     return;
   }

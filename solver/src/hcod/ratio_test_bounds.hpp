@@ -27,20 +27,6 @@ inline constexpr int kDenseRatioTestMaxN = 40;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 inline constexpr bool kHaveBoundRatioTest = true;
 
-/// Lane q of the result: the sum of a[q]'s 8 entries (8 dot products' accumulators at once).
-inline __m512d sumEachOf8(const __m512d* a) {
-  const __m512d t0 = _mm512_add_pd(_mm512_unpacklo_pd(a[0], a[1]), _mm512_unpackhi_pd(a[0], a[1]));
-  const __m512d t1 = _mm512_add_pd(_mm512_unpacklo_pd(a[2], a[3]), _mm512_unpackhi_pd(a[2], a[3]));
-  const __m512d t2 = _mm512_add_pd(_mm512_unpacklo_pd(a[4], a[5]), _mm512_unpackhi_pd(a[4], a[5]));
-  const __m512d t3 = _mm512_add_pd(_mm512_unpacklo_pd(a[6], a[7]), _mm512_unpackhi_pd(a[6], a[7]));
-  const __m512d s01 = _mm512_add_pd(_mm512_shuffle_f64x2(t0, t1, _MM_SHUFFLE(2, 0, 2, 0)),
-                                    _mm512_shuffle_f64x2(t0, t1, _MM_SHUFFLE(3, 1, 3, 1)));
-  const __m512d s23 = _mm512_add_pd(_mm512_shuffle_f64x2(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)),
-                                    _mm512_shuffle_f64x2(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
-  return _mm512_add_pd(_mm512_shuffle_f64x2(s01, s23, _MM_SHUFFLE(2, 0, 2, 0)),
-                       _mm512_shuffle_f64x2(s01, s23, _MM_SHUFFLE(3, 1, 3, 1)));
-}
-
 /// The common end of both kernels: for the 8 rows from g whose lanes are set in `inactive`, with
 /// a^T d = ad and a^T u = au: the rows that may block (moving: |ad| > 1e-12 ||a|| ||d||; not an
 /// equality; towards a finite bound), their steps max((bound - au) / ad, 0), and the first row

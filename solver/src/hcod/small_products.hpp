@@ -19,6 +19,9 @@ namespace hqp::detail {
 
 /// Up to this many reflections the kernels below apply (their result columns sit in registers).
 inline constexpr int kSmallProductColumns = 8;
+/// Blocks of up to this many rows take smallRowsTimesColumns for their coordinates (Eigen's
+/// product from there on: its blocking reuses each column of Y across many rows).
+inline constexpr int kSmallRowsTimesColumnsUpTo = 8;
 
 #if defined(__AVX512F__)
 inline constexpr bool kHaveSmallProducts = true;
@@ -26,6 +29,20 @@ inline constexpr bool kHaveSmallProducts = true;
 /// The first min(left, 8) lanes of a packet of 8 doubles (a block's last rows, a level's last rows).
 inline __mmask8 rowMask(int left) {
   return left >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << left) - 1u);
+}
+
+/// Lane q of the result: the sum of a[q]'s 8 entries (8 dot products' accumulators at once).
+inline __m512d sumEachOf8(const __m512d* a) {
+  const __m512d t0 = _mm512_add_pd(_mm512_unpacklo_pd(a[0], a[1]), _mm512_unpackhi_pd(a[0], a[1]));
+  const __m512d t1 = _mm512_add_pd(_mm512_unpacklo_pd(a[2], a[3]), _mm512_unpackhi_pd(a[2], a[3]));
+  const __m512d t2 = _mm512_add_pd(_mm512_unpacklo_pd(a[4], a[5]), _mm512_unpackhi_pd(a[4], a[5]));
+  const __m512d t3 = _mm512_add_pd(_mm512_unpacklo_pd(a[6], a[7]), _mm512_unpackhi_pd(a[6], a[7]));
+  const __m512d s01 = _mm512_add_pd(_mm512_shuffle_f64x2(t0, t1, _MM_SHUFFLE(2, 0, 2, 0)),
+                                    _mm512_shuffle_f64x2(t0, t1, _MM_SHUFFLE(3, 1, 3, 1)));
+  const __m512d s23 = _mm512_add_pd(_mm512_shuffle_f64x2(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)),
+                                    _mm512_shuffle_f64x2(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
+  return _mm512_add_pd(_mm512_shuffle_f64x2(s01, s23, _MM_SHUFFLE(2, 0, 2, 0)),
+                       _mm512_shuffle_f64x2(s01, s23, _MM_SHUFFLE(3, 1, 3, 1)));
 }
 
 // R, the number of columns, is a template argument so that the R accumulators stay in registers
@@ -90,6 +107,44 @@ inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf,
   withColumnCount(r, [&](auto R) { smallSubtractR<decltype(R)::value>(X, ldx, rows, nf, XV, ldxv, V, ldv); });
 }
 
+/// D (m x nf, row-major, row stride ldd) = A (m x n, row-major, row stride lda) Y (n x nf,
+/// column-major, column stride ldy): a task block's coordinates in Y's free columns (buildBlock).
+/// For each row of A and 8 columns of Y at a time, 8 dots by packets of the row (each packet of
+/// the row loaded once for the 8 columns) and one transposing reduction into 8 consecutive
+/// entries of D's row. Past nf, the last group reads column 0 of the group again (its lanes are
+/// not stored). Eigen's product at these sizes (6 x 36 by 36 x 30) packs both operands and runs
+/// its 24-row micro-kernel on 6 rows.
+template <int R>
+inline void rowsTimesColumnsR(const double* A, int lda, int n, const double* Y, int ldy, int nf, double* D, int ldd) {
+  for (int c = 0; c < nf; c += 8) {
+    const int cols = nf - c < 8 ? nf - c : 8;
+    const double* y[8];
+    for (int q = 0; q < 8; ++q) y[q] = Y + static_cast<Eigen::Index>(c + (q < cols ? q : 0)) * ldy;
+    __m512d acc[R][8];
+    for (int p = 0; p < R; ++p)
+      for (int q = 0; q < 8; ++q) acc[p][q] = _mm512_setzero_pd();
+    for (int j = 0; j < n; j += 8) {
+      const __mmask8 mask = rowMask(n - j);
+      __m512d aj[R];
+      for (int p = 0; p < R; ++p) aj[p] = _mm512_maskz_loadu_pd(mask, A + static_cast<Eigen::Index>(p) * lda + j);
+      for (int q = 0; q < 8; ++q) {
+        const __m512d yq = _mm512_maskz_loadu_pd(mask, y[q] + j);
+        for (int p = 0; p < R; ++p) acc[p][q] = _mm512_fmadd_pd(aj[p], yq, acc[p][q]);
+      }
+    }
+    for (int p = 0; p < R; ++p)
+      _mm512_mask_storeu_pd(D + static_cast<Eigen::Index>(p) * ldd + c, rowMask(cols), sumEachOf8(acc[p]));
+  }
+}
+
+inline void smallRowsTimesColumns(const double* A, int lda, int m, int n, const double* Y, int ldy, int nf, double* D,
+                                  int ldd) {
+  int i = 0;
+  for (; i + 2 <= m; i += 2)
+    rowsTimesColumnsR<2>(A + static_cast<Eigen::Index>(i) * lda, lda, n, Y, ldy, nf, D + static_cast<Eigen::Index>(i) * ldd, ldd);
+  if (i < m) rowsTimesColumnsR<1>(A + static_cast<Eigen::Index>(i) * lda, lda, n, Y, ldy, nf, D + static_cast<Eigen::Index>(i) * ldd, ldd);
+}
+
 /// X (rows x len, stride ldx) <- X (I - tau v v^T), v = [1; essential] (one Householder
 /// reflection from the right, as Eigen's applyHouseholderOnTheRight): per packet of 8 rows,
 /// X v in a register, then the rank-one update, while the packet's columns are in L1.
@@ -129,6 +184,15 @@ inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf,
       for (int i = 0; i < rows; ++i)
         X[i + static_cast<Eigen::Index>(k) * ldx] -=
             XV[i + static_cast<Eigen::Index>(j) * ldxv] * V[k + static_cast<Eigen::Index>(j) * ldv];
+}
+inline void smallRowsTimesColumns(const double* A, int lda, int m, int n, const double* Y, int ldy, int nf, double* D,
+                                  int ldd) {
+  for (int i = 0; i < m; ++i)
+    for (int c = 0; c < nf; ++c) {
+      double s = 0.0;
+      for (int k = 0; k < n; ++k) s += A[static_cast<Eigen::Index>(i) * lda + k] * Y[k + static_cast<Eigen::Index>(c) * ldy];
+      D[static_cast<Eigen::Index>(i) * ldd + c] = s;
+    }
 }
 inline void smallApplyHouseholderOnTheRight(double* X, int ldx, int rows, int len, const double* essential, double tau) {
   for (int i = 0; i < rows; ++i) {
