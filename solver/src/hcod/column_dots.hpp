@@ -6,8 +6,9 @@
 // 53 ns by dots); with longer columns it is the faster (200 rows, 16 columns: 116 against
 // 160 ns). More than kColumnDotsUpTo short columns (AVX-512, contiguous operands) take
 // smallRowsTimesColumns with x as a one-row matrix: 8 dots per pass over x and one
-// transposing reduction (collision cold 40.8 -> 40.3 us over three pairs; below 17 columns
-// the same kernel was no faster than the dots, nineteenth session).
+// transposing reduction (collision cold 40.8 -> 40.3 us over three pairs). For every width,
+// dots included, the nineteenth session measured such a kernel neutral on collision and 1.5 %
+// slower on humanoid: the dots stay below 17 columns.
 #pragma once
 
 #include <Eigen/Core>
