@@ -232,6 +232,40 @@ RatioChoice startingChoice(int trial, double step) {
   return {step, 1000, 1};
 }
 
+/// A workspace sized for one level of matrix A, its rows copied into ws.A.
+hqp::detail::Workspace oneLevelWorkspace(const Eigen::MatrixXd& A) {
+  hqp::Problem p;
+  p.n = static_cast<int>(A.cols());
+  hqp::Level L;
+  L.A = A;
+  L.lb.resize(A.rows());
+  L.ub.resize(A.rows());
+  p.levels.push_back(L);
+  hqp::detail::Workspace ws;
+  ws.resize(p);
+  ws.A.topRows(A.rows()) = A;
+  return ws;
+}
+
+/// Row g's bounds as the kernels meet them (each side infinite with probability inf_share; an
+/// equality with 0.1) and its block (active with 0.3, block 0 included), then the copies the
+/// kernels read (prepareRows' bnd_*; the row's norm, variable and coefficient set before).
+void drawBoundsAndBlock(hqp::detail::Workspace& ws, int g, double inf_share, std::mt19937& rng) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  hqp::detail::RowInfo& r = ws.rows[g];
+  r.lb = unit(rng) < inf_share ? -kInf : -unit(rng);
+  r.ub = unit(rng) < inf_share ? kInf : unit(rng);
+  if (unit(rng) < 0.1) r.ub = r.lb = -0.5 * unit(rng);
+  r.equality = r.lb == r.ub;
+  r.block = unit(rng) < 0.3 ? std::uniform_int_distribution<int>(0, 3)(rng) : -1;
+  ws.bnd_var[g] = r.bound_var;
+  ws.bnd_coef[g] = r.bound_coef;
+  ws.bnd_lb[g] = r.lb;
+  ws.bnd_ub[g] = r.ub;
+  ws.bnd_norm[g] = r.norm;
+}
+
 /// The kernel's choice is the row loop's: the same row and side, the step to `tolerance`
 /// (relative). Counts whether a row of the level blocked or the given choice was kept.
 ::testing::AssertionResult sameChoice(const RatioChoice& loop, const RatioChoice& kernel, double tolerance, int trial,
@@ -270,7 +304,6 @@ void scalarBoundRatioTest(const hqp::detail::Workspace& ws, int first, int end, 
 TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
   // Without AVX-512 VL the solver runs the row-by-row loop only: nothing else to compare.
   if (!hqp::detail::kHaveBoundRatioTest) return;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   std::mt19937 rng(23);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -278,30 +311,14 @@ TEST(BoundRatioTest, MatchesTheRowByRowLoop) {
   for (int trial = 0; trial < 3000; ++trial) {
     const int n = 3 + trial % 40;
     const int rows = 1 + trial % 29;
-    hqp::Problem p;
-    p.n = n;
-    hqp::Level L;
-    L.A = Eigen::MatrixXd::Zero(rows, n);
-    L.lb.resize(rows);
-    L.ub.resize(rows);
-    p.levels.push_back(L);
-    hqp::detail::Workspace ws;
-    ws.resize(p);
+    // (The rows of A stay zero: the kernel reads a bound through its variable and coefficient.)
+    hqp::detail::Workspace ws = oneLevelWorkspace(Eigen::MatrixXd::Zero(rows, n));
     for (int g = 0; g < rows; ++g) {
       hqp::detail::RowInfo& r = ws.rows[g];
       r.bound_var = std::uniform_int_distribution<int>(0, n - 1)(rng);
       r.bound_coef = (unit(rng) < 0.5 ? -1.0 : 1.0) * (0.2 + unit(rng));
       r.norm = std::abs(r.bound_coef);
-      r.lb = unit(rng) < 0.15 ? -kInf : -unit(rng);
-      r.ub = unit(rng) < 0.15 ? kInf : unit(rng);
-      if (unit(rng) < 0.1) r.ub = r.lb = -0.5 * unit(rng);  // an equality
-      r.equality = r.lb == r.ub;
-      r.block = unit(rng) < 0.3 ? std::uniform_int_distribution<int>(0, 3)(rng) : -1;  // block 0 included
-      ws.bnd_var[g] = r.bound_var;
-      ws.bnd_coef[g] = r.bound_coef;
-      ws.bnd_lb[g] = r.lb;
-      ws.bnd_ub[g] = r.ub;
-      ws.bnd_norm[g] = r.norm;
+      drawBoundsAndBlock(ws, g, 0.15, rng);
     }
     Eigen::VectorXd u(n), d(n);
     for (int j = 0; j < n; ++j) {
@@ -337,27 +354,10 @@ TEST(DenseRatioTest, MatchesTheRowByRowLoop) {
   for (int trial = 0; trial < 2000; ++trial) {
     const int n = 2 + trial % 45;  // beyond kDenseRatioTestMaxN too: the kernel holds for any n
     const int rows = 1 + trial % 27;
-    hqp::Problem p;
-    p.n = n;
-    hqp::Level L;
-    L.A = Eigen::MatrixXd::NullaryExpr(rows, n, [&] { return normal(rng); });
-    L.lb.resize(rows);
-    L.ub.resize(rows);
-    p.levels.push_back(L);
-    hqp::detail::Workspace ws;
-    ws.resize(p);
+    hqp::detail::Workspace ws = oneLevelWorkspace(Eigen::MatrixXd::NullaryExpr(rows, n, [&] { return normal(rng); }));
     for (int g = 0; g < rows; ++g) {
-      hqp::detail::RowInfo& r = ws.rows[g];
-      ws.A.row(g) = L.A.row(g);
-      r.norm = L.A.row(g).norm();
-      r.lb = unit(rng) < 0.3 ? -kInf : -unit(rng);  // mostly one-sided, as collision rows
-      r.ub = unit(rng) < 0.3 ? kInf : unit(rng);
-      if (unit(rng) < 0.1) r.ub = r.lb = -0.5 * unit(rng);
-      r.equality = r.lb == r.ub;
-      r.block = unit(rng) < 0.3 ? std::uniform_int_distribution<int>(0, 3)(rng) : -1;
-      ws.bnd_lb[g] = r.lb;
-      ws.bnd_ub[g] = r.ub;
-      ws.bnd_norm[g] = r.norm;
+      ws.rows[g].norm = ws.A.row(g).norm();
+      drawBoundsAndBlock(ws, g, 0.3, rng);  // more one-sided rows, as collision rows
     }
     Eigen::VectorXd u(n), d(n);
     for (int j = 0; j < n; ++j) {

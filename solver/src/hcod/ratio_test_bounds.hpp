@@ -94,13 +94,12 @@ inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const d
 }
 
 /// The same over rows [first, end) of a level whose rows are all dense (Workspace::A), 8 rows
-/// at a time: a^T d and a^T u of the 8 rows by packets of their entries (their sums in one
-/// transposing reduction), then the same masks and choice as boundLevelRatioTest. Its products
+/// at a time: a^T d and a^T u of the 8 rows by eightDots (small_products.hpp), then the same
+/// masks and choice as boundLevelRatioTest. Its products
 /// add in another order than a dot per row (Eigen's): the steps may differ from the row loop's
 /// in their last bits.
 inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
                                 double* best, int* blocking, signed char* side) {
-  const __m512d zero = _mm512_setzero_pd();
   const int n = ws.n;
   const Eigen::Index ld = ws.A.outerStride();
   for (int g = first; g < end; g += 8) {
@@ -108,24 +107,15 @@ inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const d
     const __mmask8 lanes = rowMask(count);
     const __mmask8 inactive = inactiveLanes(ws, g, lanes);
     if (!inactive) continue;
-    // Always 8 rows, those past the packet's end read again from its first (their lanes are
-    // outside `inactive`): with a constant count the 16 accumulators stay in registers (with
-    // the packet's row count, the compiler kept them on the stack).
+    // Always 8 rows (eightDots), those past the level's end read again from the packet's
+    // first (their lanes are outside `inactive`).
     const double* a = ws.A.data() + static_cast<Eigen::Index>(g) * ld;
     const double* row[8];
     for (int q = 0; q < 8; ++q) row[q] = a + (q < count ? q : 0) * ld;
-    __m512d acc_d[8], acc_u[8];
-    for (int q = 0; q < 8; ++q) acc_d[q] = acc_u[q] = zero;
-    for (int j = 0; j < n; j += 8) {
-      const __mmask8 cols = rowMask(n - j);
-      const __m512d dj = _mm512_maskz_loadu_pd(cols, d + j), uj = _mm512_maskz_loadu_pd(cols, u + j);
-      for (int q = 0; q < 8; ++q) {
-        const __m512d aq = _mm512_maskz_loadu_pd(cols, row[q] + j);
-        acc_d[q] = _mm512_fmadd_pd(aq, dj, acc_d[q]);
-        acc_u[q] = _mm512_fmadd_pd(aq, uj, acc_u[q]);
-      }
-    }
-    chooseBlockingRow(g, inactive, sumEachOf8(acc_d), sumEachOf8(acc_u), _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g),
+    const double* du[2] = {d, u};
+    __m512d ad_au[2];
+    eightDots<2>(du, row, n, ad_au);
+    chooseBlockingRow(g, inactive, ad_au[0], ad_au[1], _mm512_maskz_loadu_pd(lanes, ws.bnd_lb.data() + g),
                       _mm512_maskz_loadu_pd(lanes, ws.bnd_ub.data() + g),
                       _mm512_maskz_loadu_pd(lanes, ws.bnd_norm.data() + g), dn, best, blocking, side);
   }

@@ -107,33 +107,44 @@ inline void smallSubtractProductTransposed(double* X, int ldx, int rows, int nf,
   withColumnCount(r, [&](auto R) { smallSubtractR<decltype(R)::value>(X, ldx, rows, nf, XV, ldxv, V, ldv); });
 }
 
+/// Lane q of out[p] = x[p] . v[q] over [0, n), for R vectors x and 8 vectors v (contiguous):
+/// each packet of the x's is loaded once for the 8 v's, and each x's 8 sums take one transposing
+/// reduction. Callers with fewer than 8 v's pass their first again (those lanes are not used):
+/// with a constant count the R x 8 accumulators stay in registers (with a run-time count GCC
+/// kept them on the stack: denseLevelRatioTest at 11 % of collision cold, twentieth session).
+template <int R>
+inline void eightDots(const double* const* x, const double* const* v, int n, __m512d* out) {
+  __m512d acc[R][8];
+  for (int p = 0; p < R; ++p)
+    for (int q = 0; q < 8; ++q) acc[p][q] = _mm512_setzero_pd();
+  for (int j = 0; j < n; j += 8) {
+    const __mmask8 mask = rowMask(n - j);
+    __m512d xj[R];
+    for (int p = 0; p < R; ++p) xj[p] = _mm512_maskz_loadu_pd(mask, x[p] + j);
+    for (int q = 0; q < 8; ++q) {
+      const __m512d vq = _mm512_maskz_loadu_pd(mask, v[q] + j);
+      for (int p = 0; p < R; ++p) acc[p][q] = _mm512_fmadd_pd(xj[p], vq, acc[p][q]);
+    }
+  }
+  for (int p = 0; p < R; ++p) out[p] = sumEachOf8(acc[p]);
+}
+
 /// D (m x nf, row-major, row stride ldd) = A (m x n, row-major, row stride lda) Y (n x nf,
-/// column-major, column stride ldy): a task block's coordinates in Y's free columns (buildBlock).
-/// For each row of A and 8 columns of Y at a time, 8 dots by packets of the row (each packet of
-/// the row loaded once for the 8 columns) and one transposing reduction into 8 consecutive
-/// entries of D's row. Past nf, the last group reads column 0 of the group again (its lanes are
-/// not stored). Eigen's product at these sizes (6 x 36 by 36 x 30) packs both operands and runs
-/// its 24-row micro-kernel on 6 rows.
+/// column-major, column stride ldy): a task block's coordinates in Y's free columns (buildBlock),
+/// and with m = 1 a row of dots (columnDots). Two rows of A and 8 columns of Y at a time
+/// (eightDots), each result stored as 8 consecutive entries of D's row. Eigen's product at these
+/// sizes (6 x 36 by 36 x 30) packs both operands and runs its 24-row micro-kernel on 6 rows.
 template <int R>
 inline void rowsTimesColumnsR(const double* A, int lda, int n, const double* Y, int ldy, int nf, double* D, int ldd) {
+  const double* x[R];
+  for (int p = 0; p < R; ++p) x[p] = A + static_cast<Eigen::Index>(p) * lda;
   for (int c = 0; c < nf; c += 8) {
     const int cols = nf - c < 8 ? nf - c : 8;
     const double* y[8];
     for (int q = 0; q < 8; ++q) y[q] = Y + static_cast<Eigen::Index>(c + (q < cols ? q : 0)) * ldy;
-    __m512d acc[R][8];
-    for (int p = 0; p < R; ++p)
-      for (int q = 0; q < 8; ++q) acc[p][q] = _mm512_setzero_pd();
-    for (int j = 0; j < n; j += 8) {
-      const __mmask8 mask = rowMask(n - j);
-      __m512d aj[R];
-      for (int p = 0; p < R; ++p) aj[p] = _mm512_maskz_loadu_pd(mask, A + static_cast<Eigen::Index>(p) * lda + j);
-      for (int q = 0; q < 8; ++q) {
-        const __m512d yq = _mm512_maskz_loadu_pd(mask, y[q] + j);
-        for (int p = 0; p < R; ++p) acc[p][q] = _mm512_fmadd_pd(aj[p], yq, acc[p][q]);
-      }
-    }
-    for (int p = 0; p < R; ++p)
-      _mm512_mask_storeu_pd(D + static_cast<Eigen::Index>(p) * ldd + c, rowMask(cols), sumEachOf8(acc[p]));
+    __m512d dots[R];
+    eightDots<R>(x, y, n, dots);
+    for (int p = 0; p < R; ++p) _mm512_mask_storeu_pd(D + static_cast<Eigen::Index>(p) * ldd + c, rowMask(cols), dots[p]);
   }
 }
 
