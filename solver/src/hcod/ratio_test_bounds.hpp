@@ -97,8 +97,9 @@ inline void boundLevelRatioTest(const Workspace& ws, int first, int end, const d
 /// at a time: a^T d and a^T u of the 8 rows by eightDots (small_products.hpp), then the same
 /// masks and choice as boundLevelRatioTest. Its products
 /// add in another order than a dot per row (Eigen's): the steps may differ from the row loop's
-/// in their last bits.
-inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
+/// in their last bits. Not inlined: inside ActiveSearch::ratioTest the 16 accumulators of
+/// eightDots spilled (collision cold +0.7 us, twentieth session).
+[[gnu::noinline]] inline void denseLevelRatioTest(const Workspace& ws, int first, int end, const double* d, const double* u, double dn,
                                 double* best, int* blocking, signed char* side) {
   const int n = ws.n;
   const Eigen::Index ld = ws.A.outerStride();
