@@ -8,7 +8,6 @@
 
 #include "hcod/active_search.hpp"
 #include "hcod/equality_fast_path.hpp"
-#include "hcod/ratio_test_bounds.hpp"
 #include "hcod/stopwatch.hpp"
 #include "hcod/workspace.hpp"
 
@@ -156,14 +155,15 @@ bool prepareRows(detail::Workspace& ws, const Problem& p, bool fast_equalities, 
       }
     }
     detectScaledIdentity(ws, k, L);
-    // Dense rows 8 at a time only for short rows: both products of every inactive row cost
-    // more than the row loop's (which skips a^T u for rows moving away) from n = 50 on
-    // (scale-50 +1.5 %, scale-100 +3.5 %; collision, n = 36: -3 %).
-    const bool short_rows = ws.n <= detail::kDenseRatioTestMaxN;
+    // A level of bounds or of dense rows only takes an 8-row kernel; a mixed level the loop.
+    // (The dense kernel computes both products of every inactive row, where the loop skips a^T u
+    // for rows moving away: with its accumulators spilled it lost from n = 50 on; in registers it
+    // gains at every size, scale-50 -0.5 to -1.8 %, scale-100 -2.5 to -3.6 %, scale-200 -1.3 to
+    // -2.3 %, twentieth session.)
     using W = detail::Workspace;
     ws.level_ratio_kernel[k] = m == 0 || ws.level_inequalities[k] == 0 ? W::kRatioRowLoop
                                : dense == 0                           ? W::kRatioBounds
-                               : dense == m && short_rows             ? W::kRatioDense
+                               : dense == m                           ? W::kRatioDense
                                                                       : W::kRatioRowLoop;
     if (ws.level_ratio_kernel[k] != W::kRatioRowLoop) {
       for (int i = 0; i < m; ++i) {

@@ -352,7 +352,7 @@ TEST(DenseRatioTest, MatchesTheRowByRowLoop) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int blocked = 0, kept_given = 0;
   for (int trial = 0; trial < 2000; ++trial) {
-    const int n = 2 + trial % 45;  // beyond kDenseRatioTestMaxN too: the kernel holds for any n
+    const int n = 2 + trial % 45;  // partial and whole packets of columns, up to 6 of them
     const int rows = 1 + trial % 27;
     hqp::detail::Workspace ws = oneLevelWorkspace(Eigen::MatrixXd::NullaryExpr(rows, n, [&] { return normal(rng); }));
     for (int g = 0; g < rows; ++g) {

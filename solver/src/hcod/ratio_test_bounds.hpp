@@ -21,9 +21,6 @@
 
 namespace hqp::detail {
 
-/// Levels of dense rows take denseLevelRatioTest only up to this many variables (prepareRows).
-inline constexpr int kDenseRatioTestMaxN = 40;
-
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 inline constexpr bool kHaveBoundRatioTest = true;
 
